@@ -1,0 +1,61 @@
+"""The ``uavstudy`` command line: argument parsing and messages only.
+
+Each command group lives in its own module with a ``register(subparsers)``
+function. Bad input ends with one line on standard error and exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .._checks import InputError
+
+# One module per command group, in the order --help lists them.
+COMMAND_GROUPS = (
+    "uavstudy.cli.data",
+    "uavstudy.cli.book",
+)
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line and exit status 2."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the full parser with every command group registered."""
+    import importlib
+
+    from .. import __version__
+
+    parser = Parser(
+        prog="uavstudy",
+        description="A reproducible study of Raj, Ahuja and Busnel (2024): UAV swarm "
+                    "trajectories, their prediction, and ICDAB collision handling.",
+    )
+    parser.add_argument("--version", action="version", version=f"uavstudy {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for name in COMMAND_GROUPS:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``uavstudy`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"uavstudy {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"uavstudy {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,216 @@
+"""The exact equivalent of MATLAB ``minjerkpolytraj`` with its default options.
+
+MATLAB's ``minjerkpolytraj(waypoints, timePoints, numSamples)`` joins the
+waypoints with one polynomial piece of order 8 (degree 7) per segment. Each
+piece is the degree-7 Hermite polynomial fixed by position, velocity,
+acceleration and jerk at its two ends. At the first and last waypoint the
+velocity, acceleration and jerk are zero (MATLAB's default boundary
+conditions); at each interior waypoint they are free, and take the values
+that minimise the integral of squared jerk over the whole trajectory. The
+result is sampled at ``linspace(timePoints[0], timePoints[-1], numSamples)``.
+
+Because the times are fixed, every sample is a fixed linear combination of
+the waypoints: :func:`minimum_jerk_basis` returns that matrix, and
+:func:`minimum_jerk_trajectory` applies it. This is the data pipeline of the
+authors' code (paper, section 4; SPEC section 1).
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from math import factorial
+
+import numpy as np
+
+from .._checks import InputError, finite_array, positive_int
+
+__all__ = [
+    "minimum_jerk_basis",
+    "minimum_jerk_trajectory",
+    "minimum_jerk_pp_coefs",
+]
+
+_DEGREE = 7
+_N_COEF = _DEGREE + 1
+_N_DERIV = 4  # position, velocity, acceleration, jerk
+
+
+def _hermite_inverse() -> np.ndarray:
+    """Map end states (in local normalised time) to monomial coefficients on [0, 1]."""
+    A = np.zeros((2 * _N_DERIV, _N_COEF))
+    for d in range(_N_DERIV):
+        A[d, d] = factorial(d)  # value of the d-th derivative at tau = 0
+        for k in range(d, _N_COEF):
+            A[_N_DERIV + d, k] = factorial(k) / factorial(k - d)  # at tau = 1
+    return np.linalg.inv(A)
+
+
+_HERMITE_INV = _hermite_inverse()
+
+
+def _jerk_gram() -> np.ndarray:
+    """Gram matrix of the third derivatives of the monomials on [0, 1]."""
+    Q = np.zeros((_N_COEF, _N_COEF))
+    for k in range(3, _N_COEF):
+        for m in range(3, _N_COEF):
+            ck = k * (k - 1) * (k - 2)
+            cm = m * (m - 1) * (m - 2)
+            Q[k, m] = ck * cm / (k + m - 5)
+    return Q
+
+
+_STATE_COST = _HERMITE_INV.T @ _jerk_gram() @ _HERMITE_INV  # cost of end states, tau-units
+
+
+def _check_time_points(time_points) -> np.ndarray:
+    tp = finite_array(time_points, "time_points", ndim=1)
+    if tp.size < 2:
+        raise InputError(f"time_points must hold at least 2 values, got {tp.size}")
+    if np.any(np.diff(tp) <= 0):
+        raise InputError("time_points must be strictly increasing")
+    return tp
+
+
+@lru_cache(maxsize=32)
+def _state_map(time_points: tuple) -> np.ndarray:
+    """Return M of shape (4 * n_waypoints, n_waypoints): all waypoint states from positions."""
+    tp = np.asarray(time_points)
+    n_wp = tp.size
+    n_state = _N_DERIV * n_wp
+    H = np.zeros((n_state, n_state))
+    for s, T in enumerate(np.diff(tp)):
+        scale = np.tile(T ** np.arange(_N_DERIV), 2)  # physical state -> tau-units
+        idx = np.arange(_N_DERIV * s, _N_DERIV * (s + 2))
+        H[np.ix_(idx, idx)] += (scale[:, None] * _STATE_COST * scale[None, :]) / T**5
+    position = _N_DERIV * np.arange(n_wp)
+    free = np.array([_N_DERIV * w + d for w in range(1, n_wp - 1) for d in (1, 2, 3)], dtype=int)
+    M = np.zeros((n_state, n_wp))
+    M[position, np.arange(n_wp)] = 1.0
+    if free.size:
+        M[free] = -np.linalg.solve(H[np.ix_(free, free)], H[np.ix_(free, position)])
+    return M
+
+
+@lru_cache(maxsize=32)
+def _basis(time_points: tuple, sample_times: tuple, derivative: int) -> np.ndarray:
+    tp = np.asarray(time_points)
+    t = np.asarray(sample_times)
+    M = _state_map(time_points)
+    B = np.zeros((t.size, tp.size))
+    segment = np.clip(np.searchsorted(tp, t, side="right") - 1, 0, tp.size - 2)
+    powers = np.arange(_N_COEF)
+    for s in np.unique(segment):
+        sel = segment == s
+        T = tp[s + 1] - tp[s]
+        tau = (t[sel] - tp[s]) / T
+        scale = np.tile(T ** np.arange(_N_DERIV), 2)
+        coef = _HERMITE_INV @ (scale[:, None] * M[_N_DERIV * s:_N_DERIV * (s + 2)])  # (8, n_wp)
+        k = powers[derivative:]
+        falling = np.array([factorial(j) / factorial(j - derivative) for j in k])
+        V = falling * tau[:, None] ** (k - derivative)
+        B[sel] = V @ coef[derivative:] / T**derivative
+    B.setflags(write=False)
+    return B
+
+
+def minimum_jerk_basis(time_points, sample_times, derivative: int = 0) -> np.ndarray:
+    """Linear map from waypoint positions to sampled positions (or derivatives).
+
+    Implements the ``minjerkpolytraj`` pipeline of the paper's dataset (section 4).
+
+    Parameters
+    ----------
+    time_points : array_like, shape (n_waypoints,)
+        Strictly increasing waypoint times, seconds.
+    sample_times : array_like, shape (n_samples,)
+        Times to evaluate, within ``[time_points[0], time_points[-1]]``.
+    derivative : int, optional
+        0 position, 1 velocity, 2 acceleration, 3 jerk.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_samples, n_waypoints)
+        ``B`` with ``q = B @ waypoints`` for each spatial dimension.
+
+    Examples
+    --------
+    >>> B = minimum_jerk_basis([0, 100, 200], [0, 50, 100, 200])
+    >>> B.shape
+    (4, 3)
+    >>> bool(np.allclose(B.sum(axis=1), 1.0))  # a constant path stays constant
+    True
+    """
+    tp = _check_time_points(time_points)
+    t = finite_array(sample_times, "sample_times", ndim=1)
+    if t.min() < tp[0] or t.max() > tp[-1]:
+        raise InputError(f"sample_times must lie in [{tp[0]:g}, {tp[-1]:g}]")
+    derivative = positive_int(derivative, "derivative", minimum=0, maximum=3)
+    return _basis(tuple(tp.tolist()), tuple(t.tolist()), derivative)
+
+
+def minimum_jerk_trajectory(waypoints, time_points, n_samples: int, derivative: int = 0):
+    """MATLAB ``minjerkpolytraj(waypoints.T, time_points, n_samples)`` with default options.
+
+    Implements the trajectory generator of the paper's dataset (section 4;
+    SPEC section 1).
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (n_waypoints, dim) or (n_uavs, n_waypoints, dim)
+        Waypoint positions; a leading UAV axis generates many trajectories at once.
+    time_points : array_like, shape (n_waypoints,)
+        Strictly increasing waypoint times, seconds.
+    n_samples : int
+        Number of samples, evenly spaced from the first to the last time point (>= 2).
+    derivative : int, optional
+        0 positions (default), 1 velocities, 2 accelerations, 3 jerks.
+
+    Returns
+    -------
+    positions : numpy.ndarray, shape (n_samples, dim) or (n_uavs, n_samples, dim)
+    times : numpy.ndarray, shape (n_samples,)
+
+    Examples
+    --------
+    >>> q, t = minimum_jerk_trajectory([[0, 0], [5, 2], [10, 0]], [0, 100, 200], 201)
+    >>> q.shape, float(t[-1])
+    ((201, 2), 200.0)
+    >>> bool(np.allclose(q[[0, 100, 200]], [[0, 0], [5, 2], [10, 0]]))
+    True
+    """
+    tp = _check_time_points(time_points)
+    wp = finite_array(waypoints, "waypoints")
+    if wp.ndim not in (2, 3) or wp.shape[-2] != tp.size:
+        raise InputError(
+            f"waypoints must have shape (n_waypoints={tp.size}, dim) or "
+            f"(n_uavs, {tp.size}, dim), got {wp.shape}"
+        )
+    n_samples = positive_int(n_samples, "n_samples", minimum=2)
+    times = np.linspace(tp[0], tp[-1], n_samples)
+    B = minimum_jerk_basis(tp, times, derivative)
+    return np.matmul(B, wp), times
+
+
+def minimum_jerk_pp_coefs(waypoints, time_points) -> np.ndarray:
+    """Piecewise-polynomial coefficients in MATLAB ``pp`` layout.
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (n_waypoints, dim)
+    time_points : array_like, shape (n_waypoints,)
+
+    Returns
+    -------
+    numpy.ndarray, shape (dim * n_segments, 8)
+        Row ``s * dim + d`` holds segment ``s``, dimension ``d``, in descending
+        powers of local time ``t - time_points[s]``, as ``pp.coefs`` does.
+    """
+    tp = _check_time_points(time_points)
+    wp = finite_array(waypoints, "waypoints", shape=(tp.size, None))
+    M = _state_map(tuple(tp.tolist()))
+    rows = []
+    for s, T in enumerate(np.diff(tp)):
+        scale = np.tile(T ** np.arange(_N_DERIV), 2)
+        coef_tau = _HERMITE_INV @ (scale[:, None] * M[_N_DERIV * s:_N_DERIV * (s + 2)]) @ wp  # (8, dim)
+        coef_t = coef_tau / T ** np.arange(_N_COEF)[:, None]
+        rows.append(coef_t[::-1].T)
+    return np.concatenate(rows, axis=0)
