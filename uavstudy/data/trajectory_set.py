@@ -205,6 +205,8 @@ def load_trajectories(path) -> TrajectorySet:
 
 
 def _read_npz(path: Path) -> TrajectorySet:
+    if not zipfile.is_zipfile(path):
+        raise InputError("corrupt or not a .npz file (not a zip archive)")
     with np.load(path, allow_pickle=False) as z:
         missing = {"positions", "times", "waypoints", "time_points", "metadata"} - set(z.files)
         if missing:

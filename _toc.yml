@@ -1,0 +1,13 @@
+# Table of contents of the uavstudy book.
+format: jb-book
+root: book/intro
+parts:
+  - caption: Preamble
+    chapters:
+      - file: book/how_to_run
+  - caption: Foundations
+    chapters:
+      - file: notebooks/01_data_generation
+  - caption: Other
+    chapters:
+      - file: book/references

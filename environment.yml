@@ -1,0 +1,24 @@
+# The conda route to the study's environment: conda env create -f environment.yml
+name: uavstudy
+channels:
+  - conda-forge
+dependencies:
+  - python=3.11
+  - numpy>=1.26,<3
+  - scipy>=1.11,<2
+  - pandas>=2.1,<4
+  - matplotlib>=3.8,<4
+  - tqdm>=4.66,<5
+  - networkx>=3.2,<4
+  - jupyter-book>=1.0.4.post1,<2
+  - sphinx>=7,<8
+  - myst-nb>=1.1,<2
+  - sphinxcontrib-bibtex>=2.6,<3
+  - papermill>=2.6,<3
+  - jupyterlab>=4.1,<5
+  - ipykernel>=6.29,<8
+  - pytest>=8,<10
+  - nbval>=0.11,<0.12
+  - pip
+  - pip:
+      - -e .

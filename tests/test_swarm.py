@@ -1,0 +1,56 @@
+"""The authors' sampling of waypoints, seeding, and the swarm generator's refusals."""
+import numpy as np
+import pytest
+
+from uavstudy import InputError, generate_swarm, minimum_jerk_trajectory, sample_waypoints
+
+
+def test_waypoints_follow_the_authors_ranges():
+    wp = sample_waypoints(2000, np.random.default_rng(1))
+    start, mid, dest = wp[:, 0], wp[:, 1], wp[:, 2]
+    assert np.all((10 <= start[:, :2]) & (start[:, :2] <= 50)) and np.all(start[:, 2] == 0)
+    assert np.all((200 <= dest[:, :2]) & (dest[:, :2] <= 300)) and np.all(dest[:, 2] == 0)
+    np.testing.assert_allclose(mid[:, :2], 0.5 * (start[:, :2] + dest[:, :2]))
+    assert np.all((30 <= mid[:, 2]) & (mid[:, 2] <= 40))
+    # uniform, not clustered: the sample means sit near the middle of each range
+    np.testing.assert_allclose(start[:, :2].mean(0), 30, atol=1.0)
+    np.testing.assert_allclose(mid[:, 2].mean(), 35, atol=0.3)
+
+
+def test_minjerk_swarm_is_minjerkpolytraj_of_its_waypoints():
+    s = generate_swarm(7, seed=2)
+    q, t = minimum_jerk_trajectory(s.waypoints, [0, 100, 200], 201)
+    np.testing.assert_array_equal(s.positions, q)
+    np.testing.assert_array_equal(s.times, np.arange(201.0))
+    np.testing.assert_allclose(s.positions[:, [0, 100, 200]], s.waypoints, rtol=0, atol=1e-9)
+
+
+def test_same_seed_same_bytes_other_seed_other_data():
+    a, b, c = generate_swarm(5, seed=3), generate_swarm(5, seed=3), generate_swarm(5, seed=4)
+    assert a.equals(b)
+    assert not np.array_equal(a.waypoints, c.waypoints)
+
+
+def test_metadata_records_every_parameter():
+    s = generate_swarm(5, seed=3, altitude_range=(20, 25))
+    m = s.metadata
+    assert m["generator"] == "minjerk" and m["seed"] == 3 and m["n_uavs"] == 5
+    assert m["altitude_range"] == [20.0, 25.0] and m["time_points"] == [0.0, 100.0, 200.0]
+    assert "uavstudy_version" in m
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(n_uavs=0), "n_uavs must be an integer >= 1"),
+    (dict(n_uavs=2.5), "n_uavs must be an integer"),
+    (dict(n_uavs=True), "n_uavs must be an integer"),
+    (dict(n_uavs=3, seed=-1), "seed must be an integer >= 0"),
+    (dict(n_uavs=3, generator="simulink"), "unknown generator 'simulink'; valid: minjerk, flight"),
+    (dict(n_uavs=3, altitude_range=(40, 30)), "low <= high"),
+    (dict(n_uavs=3, start_range=(0, float("nan"))), "finite"),
+    (dict(n_uavs=3, time_points=(0, 100)), "3 times"),
+    (dict(n_uavs=3, wind_gust=1.0), "apply only to generator 'flight'"),
+])
+def test_bad_input_is_one_clear_line(kwargs, message):
+    with pytest.raises(InputError, match=message) as info:
+        generate_swarm(**kwargs)
+    assert "\n" not in str(info.value)
