@@ -4,7 +4,7 @@ author: The uavstudy contributors
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [_build, reruns, .venv, "**.ipynb_checkpoints", data, benchmarks, tests, uavstudy]
+exclude_patterns: [_build, reruns, .venv, .pytest_cache, "**/.*", "**.ipynb_checkpoints", data, benchmarks, tests, uavstudy]
 
 execute:
   # The stored outputs are the record: papermill writes them, nbval checks them.
