@@ -1,0 +1,43 @@
+"""The committed datasets in data/ regenerate bit for bit from their manifest."""
+from pathlib import Path
+
+import pytest
+
+from uavstudy import InputError
+from uavstudy.data import generate_swarm, load_trajectories
+from uavstudy.data.manifest import check_folder, read_manifest, regenerate, write_datasets
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def test_manifest_lists_both_default_datasets():
+    entries = {e["file"]: e for e in read_manifest(DATA)}
+    assert set(entries) == {"swarm_minjerk.npz", "swarm_flight.npz"}
+    for name, entry in entries.items():
+        assert entry["n_uavs"] == 500 and entry["seed"] == 0
+        assert name == f"swarm_{entry['generator']}.npz"
+
+
+@pytest.mark.parametrize("name", ["swarm_minjerk.npz", "swarm_flight.npz"])
+def test_regenerating_gives_identical_arrays_and_metadata(name):
+    entry = next(e for e in read_manifest(DATA) if e["file"] == name)
+    stored = load_trajectories(DATA / name)
+    fresh = regenerate(entry)
+    assert fresh.equals(stored), f"{name} no longer regenerates: re-execute chapter 1"
+
+
+def test_write_and_check_round_trip(tmp_path):
+    entries = write_datasets({"small": generate_swarm(3, seed=1)}, tmp_path)
+    assert [e["file"] for e in entries] == ["small.npz"]
+    assert check_folder(tmp_path) == {"small.npz": True}
+    # a changed file no longer checks out
+    generate_swarm(3, seed=2).save(tmp_path / "small.npz")
+    assert check_folder(tmp_path) == {"small.npz": False}
+
+
+def test_corrupt_manifest_is_one_line(tmp_path):
+    (tmp_path / "MANIFEST.json").write_text("{not json")
+    with pytest.raises(InputError, match="corrupt manifest"):
+        read_manifest(tmp_path)
+    with pytest.raises(InputError, match="no manifest"):
+        read_manifest(tmp_path / "nowhere")
