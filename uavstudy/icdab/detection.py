@@ -1,0 +1,514 @@
+"""Collision detection with collision spheres (paper section 3.3.1; SPEC section 3).
+
+Every UAV carries a sphere of radius ``R`` (the *collision radius*). Two UAVs
+collide where their positions at the same sample -- more generally at samples
+whose times differ by at most a *time threshold* -- are closer than the
+*distance threshold*, by default ``2R`` (the spheres intersect).
+
+Three implementations give the same answer bit for bit, because each computes
+the squared distance the same way, ``dx*dx + dy*dy + dz*dz``, and compares it
+with ``threshold**2``:
+
+* ``brute`` -- every pair, every sample: the reference the tests trust;
+* ``sweep`` -- same-sample checks only: the points of each sample sorted by x,
+  each compared with its followers while their x gap is below the threshold
+  (sort and sweep);
+* ``grid`` -- same-sample checks only: a uniform grid in (x, y) with cells one
+  threshold wide; each point meets the points of its own and adjacent cells;
+* ``kdtree`` -- any clocks and time thresholds: a :class:`scipy.spatial.cKDTree`
+  over (x, y, z, scaled time) proposes candidate pairs, which are then checked
+  exactly.
+
+``method="fast"`` picks ``grid`` for same-sample checks (its cost grows with
+the number of close pairs, not with the square of the swarm) and ``kdtree``
+otherwise.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._checks import InputError, choice, finite_array, positive, real
+
+__all__ = [
+    "METHODS",
+    "CollisionReport",
+    "detect_collisions",
+    "distance_threshold",
+]
+
+METHODS = ("fast", "brute", "sweep", "grid", "kdtree")
+
+
+def distance_threshold(collision_radius: float, threshold: float | None = None) -> float:
+    """The distance below which two UAVs collide: ``threshold`` if given, else ``2R``.
+
+    Parameters
+    ----------
+    collision_radius : float
+        Radius ``R`` of each UAV's collision sphere, metres (> 0).
+    threshold : float, optional
+        An explicit distance threshold, metres (> 0). The authors' detection
+        script uses 0.5 m with ``R = 0.5``; their avoidance script 1.0 m.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> distance_threshold(0.5)
+    1.0
+    >>> distance_threshold(0.5, threshold=0.5)
+    0.5
+    """
+    radius = positive(collision_radius, "collision_radius")
+    return 2.0 * radius if threshold is None else positive(threshold, "threshold")
+
+
+@dataclass(frozen=True, eq=False)
+class CollisionReport:
+    """Every colliding pair of a swarm and the events behind it.
+
+    Attributes
+    ----------
+    pairs : numpy.ndarray, shape (m, 2)
+        Colliding pairs ``(i, j)``, ``i < j``, sorted.
+    events : numpy.ndarray, shape (e, 3)
+        Collision events ``(i, j, sample)``, sorted; ``sample`` is UAV ``i``'s
+        sample index.
+    partner_samples : numpy.ndarray, shape (e,)
+        UAV ``j``'s sample of each event (equal to ``events[:, 2]`` for
+        same-sample checks).
+    n_total : int
+        Number of UAVs checked.
+    threshold : float
+        Distance threshold, metres.
+    collision_radius : float
+        Collision-sphere radius ``R``, metres.
+    time_threshold : float or None
+        Largest time difference of two samples that are compared (None: the
+        same sample only).
+    """
+
+    pairs: np.ndarray
+    events: np.ndarray
+    partner_samples: np.ndarray
+    n_total: int
+    threshold: float
+    collision_radius: float
+    time_threshold: float | None = None
+    _uavs: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "_uavs", np.unique(self.pairs).astype(np.int64))
+
+    @property
+    def uavs(self) -> np.ndarray:
+        """Indices of the UAVs involved in at least one collision, ascending."""
+        return self._uavs
+
+    @property
+    def n_pairs(self) -> int:
+        """Number of colliding pairs."""
+        return int(self.pairs.shape[0])
+
+    @property
+    def n_uavs(self) -> int:
+        """Number of UAVs involved in at least one collision."""
+        return int(self._uavs.size)
+
+    @property
+    def n_events(self) -> int:
+        """Number of collision events (pair, sample)."""
+        return int(self.events.shape[0])
+
+    @property
+    def list_count(self) -> int:
+        """The authors' list count: UAVs that collide with a later-indexed UAV.
+
+        Their ``collisionCheck.m`` lists UAV ``i`` once when it collides with
+        some ``j > i``; this is the number of distinct first members of
+        :attr:`pairs`.
+        """
+        return int(np.unique(self.pairs[:, 0]).size)
+
+    def first_samples(self) -> np.ndarray:
+        """Earliest colliding sample of each pair (same order as :attr:`pairs`)."""
+        if self.n_pairs == 0:
+            return np.zeros(0, dtype=np.int64)
+        key = self.events[:, 0] * self.n_total + self.events[:, 1]
+        starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+        return self.events[starts, 2]
+
+    def adjacency(self) -> list[set]:
+        """For every UAV, the set of UAVs it collides with."""
+        adj = [set() for _ in range(self.n_total)]
+        for i, j in self.pairs.tolist():
+            adj[i].add(j)
+            adj[j].add(i)
+        return adj
+
+    def summary(self) -> dict:
+        """The counts as a JSON-able dict: pairs, uavs, events, list_count."""
+        return {"pairs": self.n_pairs, "uavs": self.n_uavs, "events": self.n_events,
+                "list_count": self.list_count, "threshold": self.threshold,
+                "collision_radius": self.collision_radius, "time_threshold": self.time_threshold}
+
+    def __repr__(self) -> str:
+        return (f"CollisionReport(pairs={self.n_pairs}, uavs={self.n_uavs}, events={self.n_events}, "
+                f"list_count={self.list_count}, threshold={self.threshold:g})")
+
+
+def detect_collisions(positions, collision_radius: float = 0.5, times=None, time_threshold=None, *,
+                      threshold: float | None = None, active=None, method: str = "fast") -> CollisionReport:
+    """Find every colliding pair of UAVs and its collision events.
+
+    Implements the geometric check of the paper's section 3.3.1: two UAVs
+    collide at a sample where their collision spheres of radius ``R``
+    intersect, i.e. where their distance is below ``2R`` (or ``threshold``).
+
+    Parameters
+    ----------
+    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+        Positions of every UAV at every sample, metres.
+    collision_radius : float
+        Collision-sphere radius ``R``, metres (> 0; paper: 0.5).
+    times : array_like, shape (n_samples,) or (n_uavs, n_samples), optional
+        Sample times, seconds: one clock shared by all UAVs, or one per UAV.
+        Needed only with ``time_threshold`` or per-UAV clocks. Taken from a
+        TrajectorySet when one is passed.
+    time_threshold : float, optional
+        Compare samples whose times differ by at most this many seconds
+        (>= 0). None compares samples at exactly the same time (the same
+        sample on a shared clock).
+    threshold : float, optional
+        Distance threshold, metres (> 0); default ``2 * collision_radius``.
+    active : array_like of bool, shape (n_uavs, n_samples), optional
+        Samples to take part; inactive samples are ignored (e.g. a UAV not yet
+        in the airspace).
+    method : {'fast', 'brute', 'sweep', 'grid', 'kdtree'}
+        Implementation (see the module notes); all give identical results.
+
+    Returns
+    -------
+    CollisionReport
+
+    Examples
+    --------
+    >>> p = np.zeros((3, 2, 3)); p[1, :, 0] = 0.8; p[2, :, 0] = 5.0
+    >>> r = detect_collisions(p, collision_radius=0.5)
+    >>> r.pairs.tolist(), r.n_events
+    ([[0, 1]], 2)
+    >>> detect_collisions(p, 0.5, threshold=0.5).n_pairs
+    0
+    """
+    times_given = times
+    if hasattr(positions, "positions") and hasattr(positions, "times"):
+        if times is None:
+            times_given = positions.times if time_threshold is not None else None
+        positions = positions.positions
+    pos = finite_array(positions, "positions", shape=(None, None, 3))
+    n, s, _ = pos.shape
+    thr = distance_threshold(collision_radius, threshold)
+    radius = float(collision_radius)
+    method = choice(method, "method", METHODS)
+    if time_threshold is not None:
+        time_threshold = real(time_threshold, "time_threshold", minimum=0.0)
+        if times_given is None:
+            raise InputError("time_threshold needs the sample times (times=...)")
+    clock = None
+    if times_given is not None:
+        t = finite_array(times_given, "times")
+        if t.shape == (s,):
+            clock = np.broadcast_to(t, (n, s))
+        elif t.shape == (n, s):
+            clock = t
+        else:
+            raise InputError(f"times must have shape ({s},) or ({n}, {s}), got {t.shape}")
+        if t.ndim == 1 and time_threshold is None:
+            clock = None  # one shared clock, exact times: the same sample
+    if active is not None:
+        act = np.asarray(active)
+        if act.shape != (n, s) or act.dtype != bool:
+            raise InputError(f"active must be a boolean array of shape ({n}, {s}), got "
+                             f"{act.dtype} {act.shape}")
+    else:
+        act = None
+    same_sample = clock is None
+    if method == "fast":
+        method = "grid" if same_sample else "kdtree"
+    if method in ("sweep", "grid") and not same_sample:
+        raise InputError(f"method {method!r} checks the same sample only; use 'kdtree' or 'brute' "
+                         "with per-UAV clocks or a time threshold")
+    if same_sample:
+        impl = {"brute": _brute_same, "sweep": _sweep_same, "grid": _grid_same,
+                "kdtree": _kdtree_same}[method]
+        ev = impl(pos, thr, act)
+        ev = _sorted_events(ev, n, s)
+        partner = ev[:, 2].copy()
+    else:
+        impl = {"brute": _brute_clock, "kdtree": _kdtree_clock}[method]
+        ev4 = impl(pos, thr, clock, time_threshold, act)
+        ev4 = _sorted_events(ev4, n, s)
+        ev, partner = ev4[:, :3], ev4[:, 3].copy()
+    pairs = _pairs_of(ev, n)
+    return CollisionReport(pairs=pairs, events=np.ascontiguousarray(ev), partner_samples=partner,
+                           n_total=n, threshold=thr, collision_radius=radius,
+                           time_threshold=time_threshold)
+
+
+# --- shared pieces ------------------------------------------------------------------
+def _sq(dx, dy, dz):
+    """Squared distance, always summed in this order so that every method agrees."""
+    return dx * dx + dy * dy + dz * dz
+
+
+def _sorted_events(ev: np.ndarray, n: int, s: int) -> np.ndarray:
+    """Events sorted by (i, j, sample[, partner sample]), duplicates removed."""
+    ev = np.asarray(ev, dtype=np.int64)
+    if ev.shape[0] == 0:
+        return ev
+    key = ev[:, 0] * n + ev[:, 1]
+    for c in range(2, ev.shape[1]):
+        key = key * s + ev[:, c]
+    key, first = np.unique(key, return_index=True)
+    return ev[first]
+
+
+def _pairs_of(ev: np.ndarray, n: int) -> np.ndarray:
+    if ev.shape[0] == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    key = ev[:, 0] * n + ev[:, 1]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    return np.ascontiguousarray(ev[starts, :2])
+
+
+def _points(pos: np.ndarray, act):
+    """Flatten (uav, sample) points, active ones only: (uav, sample, xyz)."""
+    n, s, _ = pos.shape
+    uav = np.repeat(np.arange(n, dtype=np.int64), s)
+    smp = np.tile(np.arange(s, dtype=np.int64), n)
+    xyz = pos.reshape(-1, 3)
+    if act is not None:
+        keep = act.reshape(-1)
+        uav, smp, xyz = uav[keep], smp[keep], xyz[keep]
+    return uav, smp, xyz
+
+
+def _orient(ua, ub, sa, sb):
+    """Events (i, j, sample_i, sample_j) with i < j from unordered point pairs."""
+    swap = ua > ub
+    i = np.where(swap, ub, ua)
+    j = np.where(swap, ua, ub)
+    si = np.where(swap, sb, sa)
+    sj = np.where(swap, sa, sb)
+    return np.column_stack([i, j, si, sj])
+
+
+# --- same sample ----------------------------------------------------------------
+def _brute_same(pos, thr, act):
+    """Reference: every pair (i, j > i) at every sample."""
+    n, s, _ = pos.shape
+    thr2 = thr * thr
+    out = []
+    for i in range(n - 1):
+        d = pos[i + 1:] - pos[i]
+        hit = _sq(d[..., 0], d[..., 1], d[..., 2]) < thr2
+        if act is not None:
+            hit &= act[i + 1:] & act[i]
+        jj, ss = np.nonzero(hit)
+        if jj.size:
+            out.append(np.column_stack([np.full(jj.size, i), jj + i + 1, ss]))
+    return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
+
+
+def _sweep_same(pos, thr, act):
+    """Sort and sweep: within each sample, points sorted by x meet their followers."""
+    n, s, _ = pos.shape
+    if n < 2:
+        return np.zeros((0, 3), dtype=np.int64)
+    x = np.ascontiguousarray(pos[:, :, 0].T)  # (sample, uav)
+    if act is not None:
+        x = np.where(act.T, x, np.inf)  # inactive points sort last and meet nobody
+    order = np.argsort(x, axis=1, kind="stable")
+    x = np.take_along_axis(x, order, axis=1).reshape(-1)
+    y = np.take_along_axis(pos[:, :, 1].T, order, axis=1).reshape(-1)
+    z = np.take_along_axis(pos[:, :, 2].T, order, axis=1).reshape(-1)
+    uav = order.reshape(-1)
+    thr2 = thr * thr
+    a = np.flatnonzero((np.arange(s * n) % n) < n - 1)
+    out = []
+    shift = 1
+    while a.size:
+        a = a[(a % n) + shift < n]  # the follower must be in the same sample's row
+        b = a + shift
+        with np.errstate(invalid="ignore"):  # inactive points sit at +inf
+            dx = x[b] - x[a]
+            ok = dx * dx < thr2  # sorted by x: farther followers only widen the gap
+        a, b, dx = a[ok], b[ok], dx[ok]
+        hit = _sq(dx, y[b] - y[a], z[b] - z[a]) < thr2
+        if hit.any():
+            ha, hb = a[hit], b[hit]
+            ev = _orient(uav[ha], uav[hb], ha // n, hb // n)
+            out.append(ev[:, :3])
+        shift += 1
+    return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
+
+
+def _grid_same(pos, thr, act, block_points: int = 400_000):
+    """Uniform grid in (x, y) with cells one threshold wide, per sample.
+
+    Two points closer than the threshold lie in the same or in adjacent cells,
+    so each point meets the later points of its own cell and every point of
+    four of its eight neighbour cells (the other four see it from their side).
+    Samples are processed in blocks to bound memory.
+    """
+    n, s, _ = pos.shape
+    if n < 2:
+        return np.zeros((0, 3), dtype=np.int64)
+    per_block = max(1, block_points // n)
+    out = []
+    for lo in range(0, s, per_block):
+        hi = min(s, lo + per_block)
+        sub_act = None if act is None else act[:, lo:hi]
+        ev = _grid_block(pos[:, lo:hi], thr, sub_act)
+        if ev.shape[0]:
+            ev[:, 2] += lo
+            out.append(ev)
+    return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
+
+
+# the neighbour cells (dx, dy) each point looks at, besides its own cell
+_HALF_NEIGHBOURS = ((1, -1), (1, 0), (1, 1), (0, 1))
+
+
+def _grid_block(pos, thr, act):
+    n, s, _ = pos.shape
+    smp = np.tile(np.arange(s, dtype=np.int64), n)
+    uav = np.repeat(np.arange(n, dtype=np.int64), s)
+    xyz = pos.reshape(-1, 3)
+    if act is not None:
+        keep = act.reshape(-1)
+        smp, uav, xyz = smp[keep], uav[keep], xyz[keep]
+    if uav.size < 2:
+        return np.zeros((0, 3), dtype=np.int64)
+    cell = thr * (1.0 + 1e-9)  # a hair wider than the threshold: rounding never skips a cell
+    cx = np.floor(xyz[:, 0] / cell).astype(np.int64)
+    cy = np.floor(xyz[:, 1] / cell).astype(np.int64)
+    cx -= cx.min() - 1  # one empty cell of margin on every side: neighbour keys never wrap
+    cy -= cy.min() - 1
+    nx, ny = int(cx.max()) + 2, int(cy.max()) + 2
+    key = (smp * nx + cx) * ny + cy
+    order = np.argsort(key, kind="stable")
+    key, uav, smp = key[order], uav[order], smp[order]
+    x, y, z = (np.ascontiguousarray(xyz[order, c]) for c in range(3))
+    cells, starts, counts = np.unique(key, return_index=True, return_counts=True)
+    ends = starts + counts
+    cell_of = np.repeat(np.arange(cells.size), counts)
+    idx = np.arange(key.size)
+    thr2 = thr * thr
+    out = []
+    # own cell: each point meets the points after it
+    _expand_and_check(idx, idx + 1, ends[cell_of] - idx - 1, x, y, z, thr2, uav, smp, out)
+    for dx, dy in _HALF_NEIGHBOURS:
+        want = key + dx * ny + dy
+        pos_ = np.searchsorted(cells, want)
+        pos_ = np.minimum(pos_, cells.size - 1)
+        found = cells[pos_] == want
+        first = np.where(found, starts[pos_], 0)
+        count = np.where(found, counts[pos_], 0)
+        _expand_and_check(idx, first, count, x, y, z, thr2, uav, smp, out)
+    return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
+
+
+def _expand_and_check(a_idx, first, count, x, y, z, thr2, uav, smp, out, chunk: int = 4_000_000):
+    """Pairs (a, first[a] + m) for m < count[a], checked exactly; hits appended to ``out``."""
+    keep = count > 0
+    a_idx, first, count = a_idx[keep], first[keep], count[keep]
+    if a_idx.size == 0:
+        return
+    csum = np.cumsum(count)
+    lo = 0
+    while lo < a_idx.size:  # chunks of about ``chunk`` candidate pairs
+        base = csum[lo - 1] if lo else 0
+        hi = int(np.searchsorted(csum, base + chunk, side="right"))
+        hi = max(hi, lo + 1)
+        c = count[lo:hi]
+        a = np.repeat(a_idx[lo:hi], c)
+        offs = np.arange(a.size) - np.repeat(np.cumsum(c) - c, c)
+        b = np.repeat(first[lo:hi], c) + offs
+        hit = _sq(x[b] - x[a], y[b] - y[a], z[b] - z[a]) < thr2
+        if hit.any():
+            ha, hb = a[hit], b[hit]
+            out.append(_orient(uav[ha], uav[hb], smp[ha], smp[hb])[:, :3])
+        lo = hi
+
+
+def _kdtree_same(pos, thr, act):
+    """A k-d tree over (x, y, z, sample * 3 * threshold): only same-sample pairs are near."""
+    uav, smp, xyz = _points(pos, act)
+    key = smp.astype(float) * (3.0 * thr)
+    ev4 = _kdtree_pairs(uav, smp, xyz, key, thr, same_key=True, clock=None, tau=None)
+    return ev4[:, :3]
+
+
+# --- per-UAV clocks and time thresholds ---------------------------------------------
+def _brute_clock(pos, thr, clock, tau, act):
+    """Reference: every pair, every pair of samples whose times are close enough."""
+    n, s, _ = pos.shape
+    thr2 = thr * thr
+    out = []
+    for i in range(n - 1):
+        for j in range(i + 1, n):
+            if tau is None:
+                tmatch = clock[i][:, None] == clock[j][None, :]
+            else:
+                tmatch = np.abs(clock[i][:, None] - clock[j][None, :]) <= tau
+            d = pos[j][None, :, :] - pos[i][:, None, :]
+            hit = tmatch & (_sq(d[..., 0], d[..., 1], d[..., 2]) < thr2)
+            if act is not None:
+                hit &= act[i][:, None] & act[j][None, :]
+            si, sj = np.nonzero(hit)
+            if si.size:
+                out.append(np.column_stack([np.full(si.size, i), np.full(si.size, j), si, sj]))
+    return np.concatenate(out) if out else np.zeros((0, 4), dtype=np.int64)
+
+
+def _kdtree_clock(pos, thr, clock, tau, act):
+    """A k-d tree over (x, y, z, scaled time); candidates are then checked exactly."""
+    n, s, _ = pos.shape
+    uav, smp, xyz = _points(pos, act)
+    t = clock.reshape(-1) if act is None else clock.reshape(-1)[act.reshape(-1)]
+    if tau is None or tau == 0.0:
+        # exact time matches: number the distinct times, put them 3 thresholds apart
+        _, group = np.unique(t, return_inverse=True)
+        key = group.astype(float) * (3.0 * thr)
+        return _kdtree_pairs(uav, smp, xyz, key, thr, same_key=True, clock=t, tau=0.0)
+    key = t * (thr / tau)  # |dt| <= tau  <=>  |key difference| <= thr
+    return _kdtree_pairs(uav, smp, xyz, key, thr, same_key=False, clock=t, tau=tau)
+
+
+def _kdtree_pairs(uav, smp, xyz, key, thr, *, same_key, clock, tau):
+    from scipy.spatial import cKDTree
+
+    if uav.size < 2:
+        return np.zeros((0, 4), dtype=np.int64)
+    pts = np.column_stack([xyz, key])
+    tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
+    # a hair wider than the threshold, so rounding in the scaled time never drops a pair
+    cand = tree.query_pairs(r=thr * (1.0 + 1e-9), p=np.inf, output_type="ndarray")
+    if cand.size == 0:
+        return np.zeros((0, 4), dtype=np.int64)
+    a, b = cand[:, 0], cand[:, 1]
+    ok = uav[a] != uav[b]
+    if same_key:
+        ok &= key[a] == key[b]
+    else:
+        ok &= np.abs(clock[a] - clock[b]) <= tau
+    a, b = a[ok], b[ok]
+    d = xyz[b] - xyz[a]
+    hit = _sq(d[:, 0], d[:, 1], d[:, 2]) < thr * thr
+    a, b = a[hit], b[hit]
+    return _orient(uav[a], uav[b], smp[a], smp[b])
