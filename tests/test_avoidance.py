@@ -1,0 +1,215 @@
+"""Collision avoidance: padding array, tracking array, batching list, against a literal reference."""
+import numpy as np
+import pytest
+
+from uavstudy import InputError
+from uavstudy.data import generate_swarm
+from uavstudy.icdab.avoidance import (apply_padding, avoid_collisions, padding_array,
+                                      padding_window, path_lengths)
+from uavstudy.icdab.detection import detect_collisions
+
+
+def _dense_swarm(n, seed, start=(10.0, 16.0), dest=(40.0, 46.0)):
+    return generate_swarm(n, seed=seed, start_range=start, destination_range=dest)
+
+
+def _reference(pos, radius, safe, limit, k, direction, alignment, budget=None):
+    """The algorithm of SPEC section 3 written out plainly, with full pairwise checks."""
+    pos = np.array(pos, dtype=float)
+    n, s, _ = pos.shape
+    thr2 = (2 * radius) ** 2
+    peak = 2 * radius + safe
+    pad = [peak * i / k for i in range(k + 1)]
+    pad = pad + pad[-2::-1]
+    counts = [0] * n
+    listed = [False] * n
+    blist, log = [], []
+
+    def first_hit(u):
+        for v in range(n):
+            if v == u or listed[v]:
+                continue
+            for w in range(s):
+                d = pos[u, w] - pos[v, w]
+                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < thr2:
+                    return v, w
+        return None
+
+    def move(u, v, w):
+        if alignment == "centred":
+            idx = [(t, t - w + k) for t in range(w - k, w + k + 1) if 1 <= t <= s - 2]
+        else:
+            lo = max(w - k, 0)
+            idx = [(t, t - lo) for t in range(lo, min(w + k, s - 1) + 1)]
+        if direction == "z":
+            unit = np.array([0.0, 0.0, 1.0])
+        else:
+            d = pos[u, w] - pos[v, w]
+            nrm = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+            unit = d / nrm if nrm > 0 else np.array([0.0, 0.0, 1.0])
+        for t, j in idx:
+            pos[u, t] += pad[j] * unit
+
+    while True:
+        changed = False
+        for i in range(n):
+            stack = [i]
+            while stack:
+                u = stack[-1]
+                hit = None if listed[u] else first_hit(u)
+                if hit is None:
+                    stack.pop()
+                    continue
+                v, w = hit
+                changed = True
+                if limit is None or counts[u] < limit:
+                    mover, other = u, v
+                elif counts[v] < limit:
+                    mover, other = v, u
+                    stack.append(v)
+                else:
+                    listed[u] = listed[v] = True
+                    blist += [u, v]
+                    continue
+                move(mover, other, w)
+                counts[mover] += 1
+                log.append((mover, other, w))
+                if budget is not None and len(log) >= budget:
+                    return pos, counts, blist, log, False
+        if not changed:
+            return pos, counts, blist, log, True
+
+
+def test_padding_array_is_the_authors_triangle():
+    pad = padding_array(0.5, 0.5, 5)
+    np.testing.assert_allclose(pad, np.r_[np.linspace(0, 1.5, 6), np.linspace(1.5, 0, 6)[1:]])
+    pad = padding_array(0.5, 2.3, 3)
+    assert pad.size == 7 and pad.max() == pytest.approx(2 * 0.5 + 2.3) and pad[3] == pad.max()
+    np.testing.assert_allclose(pad, pad[::-1])
+
+
+def test_padding_window_clips_and_keeps_the_ends():
+    s, v = padding_window(100, 201, 5)
+    assert s.tolist() == list(range(95, 106)) and v.tolist() == list(range(11))
+    s, v = padding_window(200, 201, 5)
+    assert s.tolist() == list(range(195, 200)) and v.tolist() == list(range(5))
+    s, v = padding_window(199, 201, 5, "as_coded")  # the authors' loop lifts the landing sample
+    assert s.tolist() == list(range(194, 201)) and v.tolist() == list(range(7))
+
+
+def test_apply_padding_away_moves_along_the_line():
+    p = np.zeros((2, 21, 3))
+    p[1, :, 0] = 0.6
+    apply_padding(p, 0, 1, 10, padding_array(0.5, 0.5, 5), 5, direction="away")
+    assert p[0, 10, 0] == pytest.approx(-1.5) and np.all(p[0, :, 1:] == 0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("direction, alignment", [("z", "centred"), ("z", "as_coded"),
+                                                  ("away", "centred")])
+def test_fast_engine_equals_literal_reference(seed, direction, alignment):
+    swarm = _dense_swarm(24, seed)
+    r = avoid_collisions(swarm, 0.5, 0.5, limit=4, k=3, direction=direction, alignment=alignment)
+    pos, counts, blist, log, conv = _reference(swarm.positions, 0.5, 0.5, 4, 3, direction, alignment)
+    assert r.converged and conv
+    assert r.batching_list == blist
+    assert r.manipulations.tolist() == counts
+    assert r.log.tolist() == [list(x) for x in log]
+    np.testing.assert_array_equal(r.positions, pos)
+
+
+def test_standard_mode_equals_reference_up_to_the_budget():
+    swarm = _dense_swarm(20, 7)
+    r = avoid_collisions(swarm, 0.5, 0.5, mode="standard", budget=300, k=3)
+    pos, counts, blist, log, conv = _reference(swarm.positions, 0.5, 0.5, None, 3, "z", "centred",
+                                               budget=300)
+    assert r.manipulations.tolist() == counts and r.log.tolist() == [list(x) for x in log]
+    np.testing.assert_array_equal(r.positions, pos)
+    assert r.converged == conv
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_modified_mode_leaves_no_collision_off_the_list(seed):
+    swarm = _dense_swarm(60, 10 + seed)
+    r = avoid_collisions(swarm, 0.5, 0.5)
+    assert r.converged
+    off = np.setdiff1d(np.arange(60), r.batching_list)
+    check = detect_collisions(r.positions[off], 0.5, method="brute")
+    assert check.n_pairs == 0
+    assert r.manipulations.max() <= 10
+    assert np.bincount(r.log[:, 0], minlength=60).tolist() == r.manipulations.tolist()
+    assert len(set(r.batching_list)) == len(r.batching_list)  # each UAV listed once
+    # UAVs are listed only when both members of a pair are at the limit
+    assert np.all(r.manipulations[r.batching_list] == 10)
+
+
+def test_fixed_samples_never_move_when_centred():
+    swarm = _dense_swarm(60, 3)
+    r = avoid_collisions(swarm, 0.5, 1.0, direction="away")
+    np.testing.assert_array_equal(r.positions[:, 0], swarm.positions[:, 0])
+    np.testing.assert_array_equal(r.positions[:, -1], swarm.positions[:, -1])
+    r = avoid_collisions(swarm, 0.5, 1.0)
+    np.testing.assert_array_equal(r.positions[:, :, :2], swarm.positions[:, :, :2])  # z only
+
+
+def test_standard_mode_loops_on_a_fixed_end_collision():
+    # two UAVs take off 0.6 m apart: the take-off sample never moves
+    p = np.zeros((2, 41, 3))
+    p[:, 1:-1, 2] = 20.0
+    p[1, :, 1] = 0.6
+    p[1, -1, 1] = 50.0  # land far apart
+    r = avoid_collisions(p, 0.5, 0.5, mode="standard", budget=500)
+    assert not r.converged and r.budget_exhausted
+    assert r.total_manipulations == 500 and r.unremovable_pairs.tolist() == [[0, 1]]
+    r = avoid_collisions(p, 0.5, 0.5, mode="modified", limit=10)
+    # UAV 0 reaches the limit, then UAV 1 does; UAV 1, checked last, is listed first
+    assert r.converged and r.batching_list == [1, 0] and r.manipulations.tolist() == [10, 10]
+
+
+def test_standard_mode_converges_without_fixed_end_collisions():
+    # the same pair, taking off and landing apart, meets only in flight
+    p = np.zeros((2, 41, 3))
+    p[:, 1:-1, 2] = 20.0
+    p[1, :, 1] = 0.6
+    p[1, 0, 1] = p[1, -1, 1] = 50.0
+    r = avoid_collisions(p, 0.5, 0.5, mode="standard", budget=500)
+    assert r.converged and r.unremovable_pairs.size == 0 and r.remaining.n_pairs == 0
+    assert 0 < r.total_manipulations < 500
+
+
+def test_path_lengths():
+    p = np.zeros((1, 3, 3))
+    p[0, :, 0] = [0, 3, 3]
+    p[0, 2, 1] = 4
+    assert path_lengths(p).tolist() == [7.0]
+
+
+def test_input_is_not_changed():
+    swarm = _dense_swarm(20, 1)
+    before = swarm.positions.copy()
+    avoid_collisions(swarm.positions, 0.5, 0.5)
+    np.testing.assert_array_equal(swarm.positions, before)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(collision_radius=0.0), "collision_radius"),
+    (dict(safe_distance=0.0), "safe_distance"),
+    (dict(safe_distance=-1.0), "safe_distance"),
+    (dict(limit=0), "limit"),
+    (dict(k=0), "k must"),
+    (dict(mode="fast"), "mode"),
+    (dict(direction="down"), "direction"),
+    (dict(alignment="left"), "alignment"),
+    (dict(budget=0), "budget"),
+])
+def test_bad_input(kwargs, match):
+    p = np.zeros((2, 5, 3))
+    with pytest.raises(InputError, match=match):
+        avoid_collisions(p, **kwargs)
+
+
+def test_bad_positions():
+    with pytest.raises(InputError, match="finite"):
+        avoid_collisions(np.full((2, 5, 3), np.nan))
+    with pytest.raises(InputError, match="shape"):
+        avoid_collisions(np.zeros((2, 5)))
