@@ -1,0 +1,118 @@
+"""Batching: greedy batches are first-fit, batches partition the swarm and are collision-free."""
+import itertools
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from uavstudy import InputError
+from uavstudy.data import generate_swarm
+from uavstudy.icdab.avoidance import avoid_collisions
+from uavstudy.icdab.batching import (baseline_batches, clique_bound, conflict_graph,
+                                     dsatur_batches, greedy_batches, icdab_batches)
+from uavstudy.icdab.detection import detect_collisions
+
+
+def _first_fit(order, adj):
+    """The authors' Batching_algo.m rule: each UAV joins the first batch it fits in."""
+    batches = []
+    for u in order:
+        for b in batches:
+            if not any(v in adj[u] for v in b):
+                b.append(u)
+                break
+        else:
+            batches.append([u])
+    return batches
+
+
+def _random_graph(rng, n, p):
+    adj = [set() for _ in range(n)]
+    for i, j in itertools.combinations(range(n), 2):
+        if rng.random() < p:
+            adj[i].add(j)
+            adj[j].add(i)
+    return adj
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_greedy_is_first_fit_in_list_order(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 40))
+    adj = _random_graph(rng, n, float(rng.uniform(0.05, 0.6)))
+    order = rng.permutation(n).tolist()
+    got = greedy_batches(order, adj)
+    assert got == _first_fit(order, adj)
+    for b in got:  # every batch is an independent set
+        assert not any(v in adj[u] for u, v in itertools.combinations(b, 2))
+
+
+def test_greedy_ignores_repeats():
+    adj = [{1}, {0}, set()]
+    assert greedy_batches([0, 1, 0, 2, 1], adj) == [[0, 2], [1]]
+
+
+def _swarm(n=80, seed=2):
+    return generate_swarm(n, seed=seed, start_range=(10, 18), destination_range=(40, 48))
+
+
+def _assert_partition_and_safe(batches, positions, n):
+    members = np.concatenate(batches.batches)
+    assert sorted(members.tolist()) == list(range(n))
+    for b in batches.batches:
+        assert detect_collisions(positions[b], 0.5, method="brute").n_pairs == 0
+
+
+def test_icdab_batches_partition_and_are_safe():
+    s = _swarm()
+    r = avoid_collisions(s, 0.5, 0.5)
+    b = icdab_batches(r.positions, r.batching_list, 0.5)
+    _assert_partition_and_safe(b, r.positions, s.n_uavs)
+    assert b.free_batch
+    off = sorted(set(range(s.n_uavs)) - set(r.batching_list))
+    assert b.batches[0].tolist() == off
+    assert sum(b.sizes) == s.n_uavs and b.largest == max(b.sizes)
+    assert b.batch_of(s.n_uavs)[r.batching_list[0]] == 1
+
+
+@pytest.mark.parametrize("start, dest", [((10, 18), (40, 48)), ((10, 90), (200, 280))])
+def test_baseline_batches_every_uav_in_a_collision(start, dest):
+    s = generate_swarm(80, seed=2, start_range=start, destination_range=dest)
+    rep = detect_collisions(s, 0.5)
+    b = baseline_batches(s, 0.5)
+    _assert_partition_and_safe(b, s.positions, s.n_uavs)
+    free = sorted(set(range(s.n_uavs)) - set(rep.uavs.tolist()))
+    assert b.free_batch == bool(free) and (len(free) > 0) == (start == (10, 90))
+    if free:
+        assert b.batches[0].tolist() == free
+    groups = [g.tolist() for g in b.batches[int(b.free_batch):]]
+    assert groups == greedy_batches(rep.uavs.tolist(), rep.adjacency())
+
+
+def test_dsatur_and_clique_bound():
+    s = _swarm(120, 5)
+    rep = detect_collisions(s, 0.5)
+    g = conflict_graph(rep)
+    assert g.number_of_nodes() == 120 and g.number_of_edges() == rep.n_pairs
+    ds = dsatur_batches(g)
+    assert sorted(u for b in ds for u in b) == list(range(120))
+    for b in ds:
+        assert not any(g.has_edge(u, v) for u, v in itertools.combinations(b, 2))
+    size, clique = clique_bound(g)
+    assert all(g.has_edge(u, v) for u, v in itertools.combinations(clique, 2))
+    assert size == max(len(c) for c in nx.find_cliques(g))  # an independent maximum
+    greedy = baseline_batches(s, 0.5, report=rep)
+    assert size <= len(ds) and size <= greedy.n_batches
+
+
+def test_conflict_graph_subset():
+    p = np.zeros((3, 2, 3))
+    p[1, :, 0] = 0.5
+    p[2, :, 0] = 1.0
+    g = conflict_graph(detect_collisions(p, 0.5), nodes=[0, 2])
+    assert sorted(g.nodes) == [0, 2] and g.number_of_edges() == 0
+
+
+def test_bad_batching_list():
+    with pytest.raises(InputError, match="batching_list"):
+        icdab_batches(np.zeros((3, 4, 3)), [5], 0.5)

@@ -1,0 +1,276 @@
+"""Batching: groups of UAVs that can take off together (paper section 3.3.3).
+
+The paper adopts the greedy batch generation of Sastre et al. (2022): the
+UAVs that are not on the batching list are free of collisions and fly as one
+batch; from the batching list, in order, the next batch takes the first UAV
+and adds every later one that collides with none already in it; the rest are
+batched the same way. (This is first-fit colouring in list order: a UAV joins
+the first batch it does not conflict with, which is what the authors'
+``Batching_algo.m`` does.)
+
+The *standard* baseline batches every UAV involved in a detected collision of
+the unchanged paths, without avoidance.
+
+Beyond the paper: the conflict graph (UAVs as nodes, colliding pairs as
+edges), its largest clique -- a lower bound on the number of batches any
+method needs -- and DSatur colouring (Brelaz 1979) against the greedy one.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._checks import InputError, finite_array
+from .detection import CollisionReport, detect_collisions, distance_threshold
+
+__all__ = [
+    "Batches",
+    "baseline_batches",
+    "clique_bound",
+    "conflict_graph",
+    "dsatur_batches",
+    "greedy_batches",
+    "icdab_batches",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class Batches:
+    """A partition of UAVs into take-off batches, launched in this order.
+
+    Attributes
+    ----------
+    batches : tuple of numpy.ndarray
+        UAV indices of each batch (0-based). Every UAV is in exactly one batch.
+    free_batch : bool
+        True when the first batch is the one of UAVs that needed no batching
+        (not on the batching list, or involved in no collision).
+    method : str
+        How the batches were made.
+    """
+
+    batches: tuple
+    free_batch: bool
+    method: str
+
+    @property
+    def n_batches(self) -> int:
+        """Number of batches."""
+        return len(self.batches)
+
+    @property
+    def sizes(self) -> list:
+        """UAVs per batch."""
+        return [int(b.size) for b in self.batches]
+
+    @property
+    def largest(self) -> int:
+        """UAVs in the largest batch (the paper's "maximum number of UAVs per batch")."""
+        return max(self.sizes) if self.batches else 0
+
+    def batch_of(self, n_uavs: int) -> np.ndarray:
+        """Batch number of every UAV, shape (n_uavs,)."""
+        out = np.full(n_uavs, -1, dtype=np.int64)
+        for b, members in enumerate(self.batches):
+            out[members] = b
+        if np.any(out < 0):
+            raise InputError("the batches do not cover every UAV")
+        return out
+
+    def as_lists(self) -> list:
+        """The batches as lists of ints (JSON-able)."""
+        return [[int(u) for u in b] for b in self.batches]
+
+    def summary(self) -> dict:
+        """``{batches, largest, sizes}`` as JSON-able values."""
+        return {"batches": self.n_batches, "largest": self.largest, "sizes": self.sizes}
+
+    def __repr__(self) -> str:
+        return f"Batches(n_batches={self.n_batches}, largest={self.largest}, method={self.method!r})"
+
+
+def greedy_batches(order, adjacency) -> list:
+    """Greedy batch generation over ``order`` (paper section 3.3.3).
+
+    Parameters
+    ----------
+    order : sequence of int
+        UAVs to batch, in the order of the batching list (repeats are ignored).
+    adjacency : sequence of set
+        ``adjacency[u]``: the UAVs that ``u`` collides with.
+
+    Returns
+    -------
+    list of list of int
+
+    Examples
+    --------
+    A path 0 - 1 - 2 - 3 of conflicts:
+
+    >>> adj = [{1}, {0, 2}, {1, 3}, {2}]
+    >>> greedy_batches([0, 1, 2, 3], adj)
+    [[0, 2], [1, 3]]
+    """
+    seen = set()
+    rest = []
+    for u in order:
+        if u not in seen:
+            seen.add(u)
+            rest.append(int(u))
+    batches = []
+    while rest:
+        batch, members, left = [], set(), []
+        for u in rest:
+            if adjacency[u] & members:
+                left.append(u)
+            else:
+                batch.append(u)
+                members.add(u)
+        batches.append(batch)
+        rest = left
+    return batches
+
+
+def _adjacency_within(positions: np.ndarray, uavs, thr: float) -> list:
+    """Conflicts among ``uavs`` only (detection on that subset)."""
+    uavs = np.asarray(sorted(set(int(u) for u in uavs)), dtype=np.int64)
+    n = positions.shape[0]
+    adj = [set() for _ in range(n)]
+    if uavs.size < 2:
+        return adj
+    rep = detect_collisions(positions[uavs], 0.5 * thr, threshold=thr)
+    for a, b in rep.pairs.tolist():
+        i, j = int(uavs[a]), int(uavs[b])
+        adj[i].add(j)
+        adj[j].add(i)
+    return adj
+
+
+def _check_positions(positions):
+    if hasattr(positions, "positions"):
+        positions = positions.positions
+    return finite_array(positions, "positions", shape=(None, None, 3))
+
+
+def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
+                  threshold: float | None = None) -> Batches:
+    """ICDAB batching: the UAVs off the batching list fly first, as one batch.
+
+    Paper section 3.3.3. The batching list's UAVs are then batched greedily,
+    in list order, using the collisions among them on ``positions`` (the
+    paths after avoidance).
+
+    Parameters
+    ----------
+    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    batching_list : sequence of int
+    collision_radius : float
+    threshold : float, optional
+        Distance threshold; default ``2R``.
+
+    Returns
+    -------
+    Batches
+    """
+    pos = _check_positions(positions)
+    n = pos.shape[0]
+    thr = distance_threshold(collision_radius, threshold)
+    listed = [int(u) for u in batching_list]
+    if any(u < 0 or u >= n for u in listed):
+        raise InputError(f"batching_list must hold UAV indices in [0, {n - 1}]")
+    on_list = np.zeros(n, dtype=bool)
+    on_list[listed] = True
+    free = np.flatnonzero(~on_list)
+    groups = greedy_batches(listed, _adjacency_within(pos, listed, thr))
+    batches = ([free] if free.size else []) + [np.array(g, dtype=np.int64) for g in groups]
+    return Batches(tuple(batches), free_batch=bool(free.size), method="icdab greedy")
+
+
+def baseline_batches(positions, collision_radius: float = 0.5, threshold: float | None = None,
+                     report: CollisionReport | None = None) -> Batches:
+    """The standard baseline: batch every UAV involved in a collision, no avoidance.
+
+    The UAVs involved in no collision fly first, as one batch; the involved
+    ones, in index order, are batched greedily (Sastre et al. 2022).
+
+    Parameters
+    ----------
+    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    collision_radius : float
+    threshold : float, optional
+    report : CollisionReport, optional
+        Detection already run on ``positions`` (saves running it again).
+
+    Returns
+    -------
+    Batches
+    """
+    pos = _check_positions(positions)
+    thr = distance_threshold(collision_radius, threshold)
+    if report is None:
+        report = detect_collisions(pos, collision_radius, threshold=thr)
+    involved = report.uavs.tolist()
+    n = pos.shape[0]
+    mask = np.ones(n, dtype=bool)
+    mask[involved] = False
+    free = np.flatnonzero(mask)
+    groups = greedy_batches(involved, report.adjacency())
+    batches = ([free] if free.size else []) + [np.array(g, dtype=np.int64) for g in groups]
+    return Batches(tuple(batches), free_batch=bool(free.size), method="baseline greedy")
+
+
+def conflict_graph(report: CollisionReport, nodes=None):
+    """The conflict graph: UAVs as nodes, colliding pairs as edges (networkx).
+
+    Parameters
+    ----------
+    report : CollisionReport
+    nodes : sequence of int, optional
+        Keep only these UAVs (default: all of ``report``'s UAVs).
+
+    Returns
+    -------
+    networkx.Graph
+    """
+    import networkx as nx
+
+    g = nx.Graph()
+    keep = range(report.n_total) if nodes is None else [int(u) for u in nodes]
+    g.add_nodes_from(keep)
+    keep_set = set(keep)
+    g.add_edges_from((int(i), int(j)) for i, j in report.pairs.tolist()
+                     if i in keep_set and j in keep_set)
+    return g
+
+
+def dsatur_batches(graph) -> list:
+    """DSatur colouring of the conflict graph (Brelaz 1979) as batches, largest first.
+
+    Returns
+    -------
+    list of list of int
+    """
+    import networkx as nx
+
+    colour = nx.coloring.greedy_color(graph, strategy="DSATUR")
+    groups: dict[int, list] = {}
+    for u in sorted(graph.nodes):
+        groups.setdefault(colour[u], []).append(int(u))
+    return sorted(groups.values(), key=lambda g: (-len(g), g[0]))
+
+
+def clique_bound(graph) -> tuple:
+    """Largest clique of the conflict graph: no batching can use fewer batches.
+
+    Returns
+    -------
+    (int, list of int)
+        Its size and its members.
+    """
+    import networkx as nx
+
+    if graph.number_of_nodes() == 0:
+        return 0, []
+    clique, size = nx.max_weight_clique(graph, weight=None)
+    return int(size), sorted(int(u) for u in clique)
