@@ -1,0 +1,109 @@
+"""The whole ICDAB in one call, and the safe-distance sweep."""
+import numpy as np
+import pytest
+
+from uavstudy import InputError
+from uavstudy.data import generate_swarm, load_trajectories
+from uavstudy.icdab.avoidance import path_lengths
+from uavstudy.icdab.detection import detect_collisions
+from uavstudy.icdab.pipeline import (as_trajectories, batching_bounds, cascade_manipulations,
+                                     run_icdab, sweep_safe_distance)
+
+
+@pytest.fixture(scope="module")
+def swarm():
+    return generate_swarm(70, seed=11, start_range=(10, 20), destination_range=(40, 50))
+
+
+def _check_batches(result):
+    pos = result.avoidance.positions
+    thr = result.parameters["threshold"]
+    members = sorted(np.concatenate(result.batches.batches).tolist())
+    assert members == list(range(result.trajectories.n_uavs))
+    for b in result.batches.batches:
+        assert detect_collisions(pos[b], 0.5, threshold=thr, method="brute").n_pairs == 0
+
+
+def test_modified_run(swarm):
+    r = run_icdab(swarm, 0.5, 0.5, ground="absent")
+    assert r.avoidance.converged
+    _check_batches(r)
+    assert r.schedule.safe
+    s = r.summary()
+    assert s["detection"]["pairs"] == r.detection.n_pairs > 0
+    assert s["verification"]["collisions"] == 0 and s["verification"]["delta"] == r.schedule.delta
+    assert s["batching"]["sizes"] == r.batches.sizes
+    inc = path_lengths(r.avoidance.positions) - path_lengths(swarm.positions)
+    np.testing.assert_allclose(r.path_increase(), inc)
+    assert s["path_increase"]["max"] == pytest.approx(inc.max())
+    after = r.after_avoidance()
+    np.testing.assert_array_equal(after.positions, r.avoidance.positions)
+    assert after.metadata["icdab"]["safe_distance"] == 0.5
+
+
+def test_standard_run_still_gives_safe_batches(swarm):
+    r = run_icdab(swarm, 0.5, 0.5, mode="standard", budget=200, verify=False)
+    assert not r.avoidance.converged and r.avoidance.budget_exhausted
+    assert r.avoidance.unremovable_pairs.shape[0] > 0
+    _check_batches(r)
+    assert set(r.avoidance.remaining.uavs.tolist()) <= set(r.batching_list)
+
+
+def test_run_is_reproducible(swarm):
+    a = run_icdab(swarm, verify=False).summary()
+    b = run_icdab(swarm, verify=False).summary()
+    assert a == b
+
+
+def test_bounds(swarm):
+    r = run_icdab(swarm, verify=False)
+    bounds = batching_bounds(r)
+    for key in ("before", "after"):
+        assert bounds[key]["clique"] <= bounds[key]["dsatur"]
+        assert bounds[key]["clique"] <= bounds[key]["greedy"]
+    assert bounds["after"]["greedy"] == r.batches.n_batches
+    assert 0 <= cascade_manipulations(r) <= r.avoidance.total_manipulations
+
+
+def test_sweep(swarm):
+    table = sweep_safe_distance(swarm, [0.5, 2.3], ground="absent")
+    assert table.index.tolist() == [0.5, 2.3]
+    one = run_icdab(swarm, 0.5, 2.3, ground="absent")
+    row = table.loc[2.3]
+    assert row["remaining_pairs"] == one.avoidance.remaining.n_pairs
+    assert row["batches"] == one.batches.n_batches and row["largest_batch"] == one.batches.largest
+    assert row["delta"] == one.schedule.delta
+    assert table.equals(sweep_safe_distance(swarm, [0.5, 2.3], ground="absent"))
+
+
+def test_as_trajectories_from_array_and_path(tmp_path, swarm):
+    a = as_trajectories(swarm.positions)
+    assert a.n_uavs == 70 and a.times.tolist() == list(range(201))
+    path = tmp_path / "s.npz"
+    swarm.save(path)
+    assert as_trajectories(path).equals(load_trajectories(path))
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(collision_radius=0), "collision_radius"),
+    (dict(safe_distance=-0.5), "safe_distance"),
+    (dict(limit=0), "limit"),
+    (dict(k=0), "k must"),
+    (dict(ground="air"), "ground"),
+])
+def test_bad_parameters(swarm, kwargs, match):
+    with pytest.raises(InputError, match=match):
+        run_icdab(swarm, **kwargs)
+
+
+def test_bad_sweep_values(swarm):
+    with pytest.raises(InputError, match="safe distance"):
+        sweep_safe_distance(swarm, [0.5, 0.0])
+    with pytest.raises(InputError, match="limit"):
+        sweep_safe_distance(swarm, [0.5], limit=0)
+
+
+def test_authors_dataset_runs(authors_path):
+    r = run_icdab(authors_path, 0.5, 0.5, threshold=0.5, verify=False)
+    assert r.detection.list_count == 252
+    _check_batches(r)
