@@ -14,6 +14,7 @@ from .._checks import InputError
 COMMAND_GROUPS = (
     "uavstudy.cli.data",
     "uavstudy.cli.book",
+    "uavstudy.cli.icdab",
 )
 
 

@@ -1,0 +1,224 @@
+"""``uavstudy icdab`` and ``uavstudy sweep-safe-distance``: chapter 4 from the command line."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .._checks import InputError
+from ._common import add_json_flag, emit_json, float_arg, int_arg
+
+AFTER_AVOIDANCE = "trajectories_after_avoidance.npz"
+BATCHES = "batches.json"
+
+
+def register(sub) -> None:
+    """Add the ICDAB commands to the ``uavstudy`` parser."""
+    from ..icdab.avoidance import ALIGNMENTS, DEFAULT_BUDGET, DIRECTIONS, MODES
+    from ..icdab.schedule import GROUND_RULES
+
+    def common(p, safe_distance: bool = True):
+        p.add_argument("--data", required=True, metavar="PATH",
+                       help="trajectory file: .npz, .csv or the authors' .mat layout")
+        p.add_argument("--collision-radius", type=float_arg, default=0.5, metavar="R",
+                       help="radius R of each UAV's collision sphere, metres, > 0 (default: 0.5)")
+        p.add_argument("--threshold", type=float_arg, default=None, metavar="M",
+                       help="distance threshold, metres, > 0 (default: 2R; the authors' "
+                            "detection script uses 0.5)")
+        if safe_distance:
+            p.add_argument("--safe-distance", type=float_arg, default=0.5, metavar="M",
+                           help="extra distance between the spheres; the padding peaks at "
+                                "2R + safe distance; metres, > 0 (default: 0.5)")
+        p.add_argument("--limit", type=int_arg, default=10, metavar="N",
+                       help="manipulations allowed per UAV in modified mode, >= 1 (default: 10)")
+        p.add_argument("--k", type=int_arg, default=5, metavar="K",
+                       help="half-width of the padding window, samples, >= 1 (default: 5)")
+        p.add_argument("--direction", choices=DIRECTIONS, default="z",
+                       help="z lifts UAV1 (the paper); away moves it along the 3-D line "
+                            "from UAV2 (default: z)")
+        p.add_argument("--alignment", choices=ALIGNMENTS, default="centred",
+                       help="centred: window centred on the collision, take-off and landing "
+                            "samples fixed; as_coded: the authors' loop (default: centred)")
+        p.add_argument("--ground", choices=GROUND_RULES, default="present",
+                       help="before launch a UAV waits on its start point and after landing "
+                            "stays at its destination (present), or is not in the airspace "
+                            "(absent) (default: present)")
+        p.add_argument("--no-verify", dest="verify", action="store_false",
+                       help="skip the search for a safe delay between batches")
+
+    p = sub.add_parser(
+        "icdab", help="collision detection, avoidance and batching (chapter 4)",
+        description="Run ICDAB (paper section 3.3) on a dataset: detect collisions (all UAVs "
+                    "taking off together), avoid them with the padding array, tracking array "
+                    "and batching list, batch the UAVs greedily, and search the smallest delay "
+                    "between batches that makes the whole schedule collision-free, checked by "
+                    "detection over all UAVs together.")
+    common(p)
+    p.add_argument("--mode", choices=MODES, default="modified",
+                   help="modified: at most --limit manipulations per UAV; standard: no limit, "
+                        "stops at --budget (default: modified)")
+    p.add_argument("--budget", type=int_arg, default=DEFAULT_BUDGET, metavar="N",
+                   help=f"standard mode: stop after N manipulations, >= 1 (default: {DEFAULT_BUDGET})")
+    p.add_argument("--save", default=None, metavar="DIR",
+                   help=f"existing folder to write {AFTER_AVOIDANCE} (the paths after avoidance) "
+                        f"and {BATCHES} (each batch's UAV indices, 0-based)")
+    add_json_flag(p)
+    p.set_defaults(func=_icdab)
+
+    q = sub.add_parser(
+        "sweep-safe-distance", help="ICDAB at several safe distances (the paper's Table 9)",
+        description="Run modified ICDAB at every safe distance given and print one row per "
+                    "value: collisions after avoidance, batching-list length, batches, largest "
+                    "batch, manipulations and the smallest safe delay. A progress bar goes to "
+                    "standard error.")
+    common(q, safe_distance=False)
+    q.add_argument("--values", required=True, metavar="LIST",
+                   help="comma-separated safe distances, metres, each > 0 (e.g. 0.5,0.7,1.9)")
+    q.add_argument("--out", default=None, metavar="CSV",
+                   help="also write the table to this CSV file (its folder must exist)")
+    q.add_argument("--no-progress", dest="progress", action="store_false",
+                   help="no progress bar")
+    add_json_flag(q)
+    q.set_defaults(func=_sweep)
+
+
+def _check_common(args) -> None:
+    """Refuse bad values before any work (one line, exit status 2)."""
+    from .._checks import existing_file, positive, positive_int
+
+    existing_file(args.data, "data file")
+    positive(args.collision_radius, "--collision-radius")
+    if args.threshold is not None:
+        positive(args.threshold, "--threshold")
+    if getattr(args, "safe_distance", None) is not None:
+        positive(args.safe_distance, "--safe-distance")
+    positive_int(args.limit, "--limit")
+    positive_int(args.k, "--k")
+
+
+def _writable_folder(path, flag: str) -> Path:
+    """An existing folder that a file can really be created in (tried, then removed)."""
+    import tempfile
+
+    folder = Path(path) if str(path) else Path(".")
+    if not folder.is_dir():
+        raise InputError(f"{flag} folder {str(folder)!r} does not exist or is not a folder")
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise InputError(f"{flag} folder {str(folder)!r} is not writable ({exc.strerror})") from None
+    return folder
+
+
+def _icdab(args) -> int:
+    from .._checks import positive_int
+    from .._io import atomic_path
+    from ..icdab.pipeline import run_icdab
+
+    _check_common(args)
+    positive_int(args.budget, "--budget")
+    folder = _writable_folder(args.save, "--save") if args.save is not None else None
+    from ..data import load_trajectories
+
+    swarm = load_trajectories(args.data)
+    result = run_icdab(swarm, args.collision_radius, args.safe_distance, limit=args.limit,
+                       mode=args.mode, k=args.k, direction=args.direction,
+                       alignment=args.alignment, threshold=args.threshold, ground=args.ground,
+                       budget=args.budget, verify=args.verify)
+    summary = result.summary()
+    det = result.detection
+    summary["detection"]["pairs_list"] = det.pairs.tolist()
+    summary["detection"]["uav_list"] = det.uavs.tolist()
+    if folder is not None:
+        after = result.after_avoidance()
+        record = {"batches": result.batches.as_lists(), "sizes": result.batches.sizes,
+                  "free_batch": result.batches.free_batch, "parameters": result.parameters,
+                  "data": str(args.data), "n_uavs": swarm.n_uavs}
+        # both files go to temporary names and are renamed only when both are written
+        with atomic_path(folder / AFTER_AVOIDANCE) as tmp_npz, atomic_path(folder / BATCHES) as tmp_json:
+            after.save(tmp_npz, format="npz")
+            tmp_json.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        summary["saved"] = [str(folder / AFTER_AVOIDANCE), str(folder / BATCHES)]
+    if args.json:
+        emit_json(summary)
+        return 0
+    _print_text(summary)
+    return 0
+
+
+def _print_text(s: dict) -> None:
+    d, a, b, base, v = (s["detection"], s["avoidance"], s["batching"], s["baseline_batching"],
+                        s["verification"])
+    p = s["parameters"]
+    print(f"ICDAB on {s['n_uavs']} UAVs: R = {p['collision_radius']:g} m, threshold "
+          f"{p['threshold']:g} m, safe distance {p['safe_distance']:g} m, mode {p['mode']}")
+    print(f"  detection     {d['pairs']} pairs, {d['uavs']} UAVs, {d['events']} events "
+          f"(authors' list count {d['list_count']})")
+    state = "converged" if a["converged"] else (
+        "did NOT converge (stopped at the budget of " + f"{a['budget']} manipulations)")
+    print(f"  avoidance     {state}; {a['manipulations']} manipulations on "
+          f"{a['uavs_manipulated']} UAVs (max {a['max_manipulations']} on one)")
+    print(f"                {a['unremovable_pairs']} pairs collide at a fixed take-off/landing "
+          f"sample; {a['remaining_pairs']} pairs still collide; batching list "
+          f"{len(a['batching_list'])} UAVs")
+    print(f"  batching      {b['batches']} batches, largest {b['largest']} (sizes {b['sizes']})")
+    print(f"  baseline      {base['batches']} batches, largest {base['largest']} "
+          f"(sizes {base['sizes']})")
+    pi = s["path_increase"]
+    print(f"  path length   +{pi['mean']:.2f} m mean, +{pi['max']:.2f} m max per UAV")
+    if v is not None:
+        if v["safe"]:
+            print(f"  schedule      safe with {v['delta']:g} s between batches (ground: "
+                  f"{v['ground']}); take-off makespan {v['takeoff_makespan']:g} s")
+        else:
+            print(f"  schedule      no safe delay found (ground: {v['ground']}); fewest "
+                  f"collisions {v['collisions']} pairs at {v['checked_delay']:g} s; "
+                  f"{v['pad_conflicts']} pairs of pads closer than the threshold")
+    for path in s.get("saved", []):
+        print(f"  wrote         {path}")
+
+
+def _parse_values(text: str) -> list:
+    from .._checks import positive
+
+    parts = [t.strip() for t in text.split(",") if t.strip()]
+    if not parts:
+        raise InputError("--values must list at least one safe distance, e.g. 0.5,0.7")
+    out = []
+    for t in parts:
+        try:
+            v = float(t)
+        except ValueError:
+            raise InputError(f"--values must be numbers separated by commas, got {t!r}") from None
+        out.append(positive(v, "each safe distance in --values"))
+    return out
+
+
+def _sweep(args) -> int:
+    from .._io import atomic_path
+    from ..data import load_trajectories
+    from ..icdab.pipeline import sweep_safe_distance
+
+    _check_common(args)
+    values = _parse_values(args.values)
+    out = Path(args.out) if args.out is not None else None
+    if out is not None:
+        _writable_folder(out.parent, "--out")
+        if out.is_dir():
+            raise InputError(f"--out {str(out)!r} is a folder; give a CSV file name")
+    swarm = load_trajectories(args.data)
+    table = sweep_safe_distance(swarm, values, args.collision_radius, limit=args.limit, k=args.k,
+                                direction=args.direction, alignment=args.alignment,
+                                threshold=args.threshold, ground=args.ground,
+                                verify=args.verify, progress=args.progress)
+    if out is not None:
+        with atomic_path(out) as tmp:
+            table.to_csv(tmp, float_format="%.6g")
+    if args.json:
+        emit_json({"rows": json.loads(table.reset_index().to_json(orient="records")),
+                   "out": None if out is None else str(out)})
+        return 0
+    print(table.to_string(float_format=lambda x: f"{x:.2f}"))
+    if out is not None:
+        print(f"wrote {out}")
+    return 0
