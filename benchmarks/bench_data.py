@@ -4,10 +4,15 @@ Targets (issue: foundation): ``minjerk`` for 500 UAVs well under 0.1 s; ``flight
 500 UAVs under 5 s. Baselines: a per-UAV loop over MATLAB's formulation (one
 minjerkpolytraj call per UAV, as the authors' script does), and one ``minjerk`` run.
 
-Run: ``python benchmarks/bench_data.py``.
+Also (``--chapter``): the whole of ``uavstudy reproduce`` for chapter 1 (target under a
+minute), run as a custom run into a temporary folder so that the record is untouched.
+
+Run: ``python benchmarks/bench_data.py [--chapter]``.
 """
 from __future__ import annotations
 
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -36,6 +41,15 @@ def main():
     print(f"flight,  generate_swarm(500)  {flight:9.4f}   {flight / vectorised:.0f}x minjerk   target < 5 s: "
           f"{'met' if flight < 5 else 'MISSED'}")
     np.testing.assert_array_equal(swarm.positions, generate_swarm(500, seed=0).positions)
+    if "--chapter" in sys.argv:
+        from uavstudy.book import reproduce
+
+        with tempfile.TemporaryDirectory() as out:
+            started = time.perf_counter()
+            reproduce(params={"seed": 0}, out=f"{out}/run", only=["01_data_generation"], log=lambda *_: None)
+            chapter = time.perf_counter() - started
+        print(f"uavstudy reproduce, chapter 1   {chapter:9.1f}   {chapter / flight:.1f}x flight   "
+              f"target < 60 s: {'met' if chapter < 60 else 'MISSED'}")
 
 
 if __name__ == "__main__":
