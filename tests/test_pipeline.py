@@ -6,8 +6,8 @@ from uavstudy import InputError
 from uavstudy.data import generate_swarm, load_trajectories
 from uavstudy.icdab.avoidance import path_lengths
 from uavstudy.icdab.detection import detect_collisions
-from uavstudy.icdab.pipeline import (as_trajectories, batching_bounds, cascade_manipulations,
-                                     run_icdab, sweep_safe_distance)
+from uavstudy.icdab.pipeline import (as_trajectories, batching_bounds, cascade_example,
+                                     cascade_manipulations, run_icdab, sweep_safe_distance)
 
 
 @pytest.fixture(scope="module")
@@ -107,3 +107,27 @@ def test_authors_dataset_runs(authors_path):
     r = run_icdab(authors_path, 0.5, 0.5, threshold=0.5, verify=False)
     assert r.detection.list_count == 252
     _check_batches(r)
+
+
+def test_cascade_example_is_what_it_says():
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "data" / "swarm_minjerk.npz"
+    swarm = load_trajectories(path)
+    e = cascade_example(swarm, 0.5, 0.5, 2.9)
+    assert e is not None
+    before = detect_collisions(swarm, 0.5, method="brute")
+    first = dict(zip(map(tuple, before.pairs.tolist()), before.first_samples().tolist()))
+    u1, u2, u3 = e["uav1"], e["uav2"], e["uav3"]
+    assert first[(u1, u2)] == e["sample"] and (min(u1, u3), max(u1, u3)) not in first
+
+    def partners(p):
+        d = np.linalg.norm(p - p[u1], axis=-1) < 1.0
+        d[u1] = False
+        return set(np.flatnonzero(d.any(axis=1)).tolist())
+
+    original = partners(swarm.positions)
+    assert u3 in partners(e["large_positions"]) - original
+    assert not partners(e["small_positions"]) - original
+    changed = np.flatnonzero(np.any(e["large_positions"] != swarm.positions, axis=(1, 2)))
+    assert changed.tolist() == [u1]

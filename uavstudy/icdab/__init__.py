@@ -21,6 +21,7 @@ from .detection import distance_threshold
 from .pipeline import ICDABResult
 from .pipeline import as_trajectories
 from .pipeline import batching_bounds
+from .pipeline import cascade_example
 from .pipeline import cascade_manipulations
 from .pipeline import run_icdab
 from .pipeline import sweep_safe_distance
@@ -41,6 +42,7 @@ __all__ = [
     "avoid_collisions",
     "baseline_batches",
     "batching_bounds",
+    "cascade_example",
     "cascade_manipulations",
     "clique_bound",
     "collision_curve",

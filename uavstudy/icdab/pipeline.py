@@ -24,6 +24,7 @@ __all__ = [
     "ICDABResult",
     "as_trajectories",
     "batching_bounds",
+    "cascade_example",
     "cascade_manipulations",
     "run_icdab",
     "sweep_safe_distance",
@@ -230,6 +231,54 @@ def cascade_manipulations(result: ICDABResult) -> int:
     before = {tuple(p) for p in result.detection.pairs.tolist()}
     log = result.avoidance.log
     return int(sum((min(a, b), max(a, b)) not in before for a, b, _ in log.tolist()))
+
+
+def cascade_example(data, collision_radius: float = 0.5, small: float = 0.5, large: float = 2.9, *,
+                    k: int = 5, alignment: str = "centred", threshold: float | None = None):
+    """One manoeuvre that clears UAV2 but runs into UAV3 with a large safe distance only.
+
+    The paper's figure A/B. On the unchanged paths, for each colliding pair
+    (UAV1, UAV2) in order, UAV1 is lifted once at their first colliding sample
+    with the ``small`` and with the ``large`` safe distance. The first pair for
+    which the large lift brings UAV1 into a UAV it did not collide with before
+    (UAV3), while the small lift does not, is returned.
+
+    Returns
+    -------
+    dict or None
+        ``uav1, uav2, uav3, sample`` and the paths after each single lift
+        (``small_positions``, ``large_positions``); None when no pair shows it.
+    """
+    from .avoidance import apply_padding, padding_array
+
+    swarm = as_trajectories(data)
+    pos = swarm.positions
+    thr = distance_threshold(collision_radius, threshold)
+    report = detect_collisions(pos, collision_radius, threshold=thr)
+    adj = report.adjacency()
+    last = pos.shape[1] - 1
+    pads = {name: padding_array(collision_radius, sd, k) for name, sd in (("small", small), ("large", large))}
+
+    def partners(p, u):
+        d = p - p[u]
+        hit = (d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2]) < thr * thr
+        hit[u] = False
+        return set(np.flatnonzero(hit.any(axis=1)).tolist())
+
+    for (u1, u2), w in zip(report.pairs.tolist(), report.first_samples().tolist()):
+        if not k < w < last - k:
+            continue
+        after = {}
+        for name, pad in pads.items():
+            p = np.array(pos, copy=True)
+            apply_padding(p, u1, u2, w, pad, k, alignment, "z")
+            after[name] = p
+        new_small = partners(after["small"], u1) - adj[u1]
+        new_large = partners(after["large"], u1) - adj[u1]
+        if new_large and not new_small:
+            return {"uav1": u1, "uav2": u2, "uav3": min(new_large), "sample": w,
+                    "small_positions": after["small"], "large_positions": after["large"]}
+    return None
 
 
 def sweep_safe_distance(data, values, collision_radius: float = 0.5, *, limit: int = 10,

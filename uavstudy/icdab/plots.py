@@ -1,0 +1,203 @@
+"""Figures of chapter 4: collision spheres, where and when collisions happen, avoidance,
+the cascade of the paper's figure A/B, the schedule and the safe-distance sweep.
+
+Imported by the notebooks only, so that the science imports without matplotlib.
+"""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Circle
+
+from .detection import CollisionReport
+
+__all__ = [
+    "plot_cascade",
+    "plot_collision_samples",
+    "plot_collision_spheres",
+    "plot_delay_curves",
+    "plot_manipulation_counts",
+    "plot_manoeuvre",
+    "plot_pad_map",
+    "plot_padding_array",
+    "plot_sweep",
+]
+
+
+def plot_collision_spheres(collision_radius: float, thresholds=(None, 0.5), axes=None):
+    """Two collision spheres (seen in section) at the largest distance each threshold calls a collision."""
+    if axes is None:
+        _, axes = plt.subplots(1, len(thresholds), figsize=(4.2 * len(thresholds), 3.2))
+    axes = np.atleast_1d(axes)
+    r = collision_radius
+    for ax, thr in zip(axes, thresholds):
+        d = 2 * r if thr is None else thr
+        for x, c in ((0.0, "tab:blue"), (d, "tab:orange")):
+            ax.add_patch(Circle((x, 0), r, alpha=0.25, color=c))
+            ax.plot(x, 0, "o", color=c)
+        ax.annotate("", xy=(d, -1.35 * r), xytext=(0, -1.35 * r),
+                    arrowprops={"arrowstyle": "<->"})
+        ax.text(d / 2, -1.55 * r, f"{d:g} m", ha="center", va="top")
+        label = f"threshold 2R = {2 * r:g} m: the spheres touch" if thr is None else (
+            f"threshold {thr:g} m: the spheres overlap by {2 * r - thr:g} m")
+        ax.set_title(label, fontsize=9)
+        ax.set_xlim(-1.5 * r, d + 1.5 * r)
+        ax.set_ylim(-2.0 * r, 1.4 * r)
+        ax.set_aspect("equal")
+        ax.set_xlabel("m")
+        ax.set_yticks([])
+    return axes
+
+
+def plot_collision_samples(report: CollisionReport, n_samples: int, ax=None, label=None):
+    """Histogram of collision events over the sample index (when collisions happen)."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3))
+    ax.hist(report.events[:, 2], bins=np.arange(0, n_samples + 5, 5), alpha=0.7, label=label)
+    ax.set_xlabel("sample index")
+    ax.set_ylabel("collision events per 5 samples")
+    if label:
+        ax.legend()
+    return ax
+
+
+def plot_pad_map(positions: np.ndarray, report: CollisionReport, axes=None):
+    """Take-off and landing points, with the pairs that collide there joined by a line."""
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(10, 4.6))
+    last = positions.shape[1] - 1
+    for ax, sample, name in ((axes[0], 0, "take-off"), (axes[1], last, "landing")):
+        pts = positions[:, sample, :2]
+        ax.scatter(*pts.T, s=4, color="0.6", label="UAV")
+        ev = report.events[report.events[:, 2] == sample]
+        for i, j, _ in ev:
+            ax.plot(*pts[[i, j]].T, color="tab:red", lw=1.2)
+        ax.scatter(*pts[np.unique(ev[:, :2])].T, s=6, color="tab:red",
+                   label=f"{len(ev)} pairs closer than {report.threshold:g} m")
+        ax.set_title(f"{name} points")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_aspect("equal")
+        ax.legend(loc="upper left", fontsize=8)
+    return axes
+
+
+def plot_padding_array(padding: np.ndarray, collision_radius: float, safe_distance: float, ax=None):
+    """The padding array: the lift applied around the collision sample."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 2.8))
+    k = (padding.size - 1) // 2
+    ax.plot(np.arange(-k, k + 1), padding, "o-")
+    ax.axhline(2 * collision_radius + safe_distance, color="0.5", ls=":",
+               label=f"2R + safe distance = {2 * collision_radius + safe_distance:g} m")
+    ax.set_xlabel("sample offset from the collision")
+    ax.set_ylabel("lift (m)")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_manoeuvre(before: np.ndarray, after: np.ndarray, uav1: int, uav2: int, sample: int,
+                   times: np.ndarray, threshold: float, half_window: int = 20, axes=None):
+    """One avoidance manoeuvre: altitudes and the pair's distance, before and after."""
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(11, 3.4))
+    lo, hi = max(sample - half_window, 0), min(sample + half_window + 1, before.shape[1])
+    t = times[lo:hi]
+    ax = axes[0]
+    ax.plot(t, before[uav1, lo:hi, 2], "--", color="tab:blue", label=f"UAV1 = {uav1}, before")
+    ax.plot(t, after[uav1, lo:hi, 2], color="tab:blue", label=f"UAV1 = {uav1}, after")
+    ax.plot(t, after[uav2, lo:hi, 2], color="tab:orange", label=f"UAV2 = {uav2}")
+    ax.axvline(times[sample], color="0.6", ls=":")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("z (m)")
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    for pos, style, name in ((before, "--", "before"), (after, "-", "after")):
+        d = np.linalg.norm(pos[uav1, lo:hi] - pos[uav2, lo:hi], axis=-1)
+        ax.plot(t, d, style, color="tab:purple", label=f"distance, {name}")
+    ax.axhline(threshold, color="tab:red", ls=":", label=f"threshold {threshold:g} m")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("distance (m)")
+    ax.legend(fontsize=8)
+    return axes
+
+
+def plot_cascade(before: np.ndarray, example: dict, times: np.ndarray, threshold: float,
+                 labels=("A: small safe distance", "B: large safe distance"),
+                 half_window: int = 15, axes=None):
+    """The paper's figure A/B: one lift clears UAV2; the larger one runs into UAV3.
+
+    Top: altitudes; bottom: UAV1's distance to UAV2 and to UAV3 after the lift.
+    """
+    if axes is None:
+        _, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True, sharey="row")
+    u1, u2, u3, w = example["uav1"], example["uav2"], example["uav3"], example["sample"]
+    lo, hi = max(w - half_window, 0), min(w + half_window + 1, before.shape[1])
+    t = times[lo:hi]
+    for col, (after, title) in enumerate(zip((example["small_positions"], example["large_positions"]),
+                                             labels)):
+        ax = axes[0, col]
+        ax.plot(t, before[u1, lo:hi, 2], "--", color="tab:blue", lw=1, label=f"UAV1 = {u1}, before")
+        ax.plot(t, after[u1, lo:hi, 2], color="tab:blue", label=f"UAV1 = {u1}, after the lift")
+        ax.plot(t, after[u2, lo:hi, 2], color="tab:orange", label=f"UAV2 = {u2}")
+        ax.plot(t, after[u3, lo:hi, 2], color="tab:green", label=f"UAV3 = {u3}")
+        ax.axvline(times[w], color="0.6", ls=":")
+        ax.set_title(title, fontsize=10)
+        ax = axes[1, col]
+        for other, color, name in ((u2, "tab:orange", "UAV2"), (u3, "tab:green", "UAV3")):
+            ax.plot(t, np.linalg.norm(before[u1, lo:hi] - before[other, lo:hi], axis=-1), "--",
+                    color=color, lw=1, label=f"UAV1 to {name}, before")
+            ax.plot(t, np.linalg.norm(after[u1, lo:hi] - after[other, lo:hi], axis=-1),
+                    color=color, label=f"UAV1 to {name}, after")
+        ax.axhline(threshold, color="tab:red", ls=":", label=f"threshold {threshold:g} m")
+        ax.set_xlabel("t (s)")
+    axes[0, 0].set_ylabel("z (m)")
+    axes[1, 0].set_ylabel("distance (m)")
+    axes[0, 0].legend(fontsize=7)
+    axes[1, 0].legend(fontsize=7)
+    return axes
+
+
+def plot_manipulation_counts(counts: dict, ax=None):
+    """How many UAVs received how many manipulations, one bar series per run."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3))
+    for name, c in counts.items():
+        values, freq = np.unique(c, return_counts=True)
+        ax.plot(values, freq, "o-", label=name)
+    ax.set_xscale("symlog", linthresh=10)
+    ax.set_yscale("log")
+    ax.set_xlabel("manipulations of one UAV (tracking array)")
+    ax.set_ylabel("UAVs")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_delay_curves(curves: dict, sample_period: float, ax=None):
+    """Colliding pairs of the whole schedule against the delay between batches."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3.2))
+    for name, curve in curves.items():
+        delays = np.arange(curve.size) * sample_period
+        ax.plot(delays[1:], np.maximum(curve[1:], 0.8), label=name)
+    ax.set_yscale("log")
+    ax.set_xlabel("delay between batches (s)")
+    ax.set_ylabel("colliding pairs (0 drawn at 0.8)")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_sweep(table, paper, axes=None):
+    """Our safe-distance sweep against the paper's Table 9."""
+    if axes is None:
+        _, axes = plt.subplots(1, 3, figsize=(13, 3.4))
+    cols = (("remaining_pairs", "paper_collisions", "collisions after avoidance"),
+            ("batches", "paper_batches", "batches"),
+            ("largest_batch", "paper_largest_batch", "largest batch"))
+    for ax, (ours, theirs, name) in zip(axes, cols):
+        ax.plot(table.index, table[ours], "o-", ms=3, label="this study")
+        ax.plot(paper.index, paper[theirs], "s", color="tab:red", label="paper, Table 9")
+        ax.set_xlabel("safe distance (m)")
+        ax.set_title(name, fontsize=10)
+    axes[0].legend(fontsize=8)
+    return axes
