@@ -61,7 +61,8 @@ def test_standard_mode_reports_no_convergence(capsys, data_file):
                         "--budget", "100", "--json", "--no-verify")
     rec = json.loads(out)
     assert code == 0 and rec["avoidance"]["converged"] is False
-    assert rec["avoidance"]["manipulations"] == 100
+    assert rec["avoidance"]["manipulations"] == 100 == sum(rec["avoidance"]["tracking_array"])
+    assert len(rec["avoidance"]["tracking_array"]) == 60
 
 
 def test_authors_mat(capsys, authors_path):

@@ -238,6 +238,7 @@ class AvoidanceResult:
             "remaining_uavs": self.remaining.n_uavs,
             "remaining_events": self.remaining.n_events,
             "batching_list": [int(u) for u in self.batching_list],
+            "tracking_array": [int(c) for c in m],
         }
 
 
