@@ -15,6 +15,7 @@ COMMAND_GROUPS = (
     "uavstudy.cli.data",
     "uavstudy.cli.book",
     "uavstudy.cli.icdab",
+    "uavstudy.cli.prediction",
 )
 
 

@@ -1,0 +1,62 @@
+"""The five metrics of the paper's Table 4 against explicit loops, and the zero rule."""
+import math
+
+import numpy as np
+import pytest
+
+from uavstudy import InputError
+from uavstudy.prediction.metrics import METRICS, regression_metrics
+
+
+def _loops(y, p):
+    n = len(y)
+    mse = sum((a - b) ** 2 for a, b in zip(y, p)) / n
+    mae = sum(abs(a - b) for a, b in zip(y, p)) / n
+    ape = [abs(a - b) / abs(a) for a, b in zip(y, p) if a != 0]
+    sape = [2 * abs(a - b) / (abs(a) + abs(b)) for a, b in zip(y, p) if abs(a) + abs(b) != 0]
+    return {"mse": mse, "rmse": math.sqrt(mse), "mae": mae, "mape": 100 * sum(ape) / len(ape),
+            "smape": 100 * sum(sape) / len(sape), "mape_left_out": n - len(ape),
+            "smape_left_out": n - len(sape)}
+
+
+def test_metrics_match_explicit_loops(rng):
+    y = rng.uniform(-5, 50, size=(7, 21))
+    y[:, 0] = 0.0  # take-off altitude
+    p = y + rng.normal(scale=0.3, size=y.shape)
+    p[:3, 0] = 0.0  # three exact zeros predicted: 0/0 in SMAPE
+    got = regression_metrics(y, p)
+    ref = _loops(y.ravel().tolist(), p.ravel().tolist())
+    for k in METRICS:
+        assert got[k] == pytest.approx(ref[k], rel=1e-12)
+    assert got["mape_left_out"] == ref["mape_left_out"] == 7
+    assert got["smape_left_out"] == ref["smape_left_out"] == 3
+    assert got["n"] == y.size
+
+
+def test_perfect_prediction():
+    y = np.array([[0.0, 1.0, -2.0]])
+    m = regression_metrics(y, y)
+    assert m["mse"] == m["rmse"] == m["mae"] == m["mape"] == m["smape"] == 0.0
+    assert (m["mape_left_out"], m["smape_left_out"]) == (1, 1)
+
+
+def test_all_terms_left_out_gives_nan():
+    m = regression_metrics(np.zeros(4), np.zeros(4))
+    assert math.isnan(m["mape"]) and math.isnan(m["smape"])
+    assert m["mape_left_out"] == m["smape_left_out"] == 4
+
+
+def test_smape_is_symmetric_and_bounded(rng):
+    y = rng.uniform(1, 10, 100)
+    p = rng.uniform(-10, 10, 100)
+    assert regression_metrics(y, p)["smape"] == pytest.approx(regression_metrics(p, y)["smape"])
+    assert regression_metrics(y, -y)["smape"] == pytest.approx(200.0)
+
+
+def test_bad_input():
+    with pytest.raises(InputError, match="same shape"):
+        regression_metrics(np.zeros(3), np.zeros(4))
+    with pytest.raises(InputError, match="NaN"):
+        regression_metrics([1.0, np.nan], [1.0, 2.0])
+    with pytest.raises(InputError, match="empty"):
+        regression_metrics([], [])

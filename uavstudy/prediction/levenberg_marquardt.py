@@ -1,0 +1,512 @@
+"""MATLAB ``trainlm``: Levenberg-Marquardt training with the exact step, fast.
+
+Paper, section 3 ("we employ the Levenberg-Marquardt backpropagation
+algorithm", 1000 epochs); SPEC section 2; Marquardt (1963), Hagan and Menhaj
+(1994). The step over all weights and biases ``X`` is the exact one,
+
+    dX = -(J'J + mu I)^-1 J'e,
+
+with ``J`` the Jacobian of the errors ``e`` (equivalently
+``(J'J + mu I)^-1 J'e`` with ``J`` the Jacobian of the outputs, the sign
+convention used here). What this module follows of MATLAB ``trainlm``:
+
+* **Errors in original units.** ``fitnet``'s performance is ``mse`` with
+  ``normalization = 'none'``: the errors are targets minus outputs *after*
+  the reverse ``mapminmax``, in metres, and the Jacobian is that of those
+  outputs. ``error_units="normalised"`` gives MATLAB's ``'standard'``
+  normalisation (errors of the [-1, 1] outputs) instead.
+* **The mu loop.** At each epoch: solve for the step with the current mu; if
+  the training MSE decreases, accept, multiply mu by ``mu_dec`` (never below
+  1e-20) and end the epoch; otherwise multiply mu by ``mu_inc`` and solve
+  again, while ``mu <= mu_max``. A step with non-finite entries is rejected.
+  (MATLAB also rejects a step when its backslash warns of a singular matrix;
+  here only the decrease and finiteness tests are applied.)
+* **The gradient** compared with ``min_grad`` is that of the training MSE,
+  ``2 * sqrt(je' * je) / N`` with ``je = J'e`` and ``N`` the number of
+  training target elements (MATLAB's ``perfs_jejj`` for ``mse``).
+* **Stops**, checked at the start of every epoch in MATLAB's order:
+  ``perf <= goal``, ``epoch == epochs``, ``gradient <= min_grad``,
+  ``mu >= mu_max``, ``val_fail >= max_fail``. The validation failure count
+  rises when the validation MSE exceeds the best so far, resets when it
+  improves, and stays when it is equal.
+* **The result** is the network of the best validation epoch, with a
+  training record of every epoch.
+
+Forming ``J`` is far too slow here (70,350 x 3,276 for 3 -> 15 -> 201 on 350
+samples). The step is computed exactly from the structure of the linear
+output layer instead. With ``H~ = [a; 1]`` the hidden outputs plus a row of
+ones and ``s_o`` the scale of output ``o`` (half its target range in original
+units; 1 when normalised), the output-layer block of ``J'J`` is
+block-diagonal with blocks ``s_o^2 G``, ``G = H~ H~'`` ((hidden + 1) square).
+One eigendecomposition ``G = V diag(lambda) V'`` inverts every block
+``s_o^2 G + mu I`` in closed form, the output parameters are eliminated by a
+Schur complement onto the hidden-layer parameters (a 60 x 60 system for
+3 -> 15 -> 201), and they are recovered by back-substitution. Every product
+that would involve ``J`` is assembled from matrices of the size of the
+layers. :func:`dense_lm_step` is the dense reference the tests compare with.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from .._checks import InputError, choice, finite_array, positive_int, real
+from ._blas import single_threaded_blas
+from .network import Network
+
+__all__ = [
+    "STOP_REASONS",
+    "TRAINLM_DEFAULTS",
+    "TrainingRecord",
+    "dense_lm_step",
+    "jacobian",
+    "lm_step",
+    "train_lm",
+]
+
+#: MATLAB ``trainlm`` defaults (``net.trainParam``).
+TRAINLM_DEFAULTS = {
+    "epochs": 1000,
+    "goal": 0.0,
+    "max_fail": 6,
+    "min_grad": 1e-7,
+    "mu": 1e-3,
+    "mu_dec": 0.1,
+    "mu_inc": 10.0,
+    "mu_max": 1e10,
+}
+
+#: The stop reasons, in MATLAB's words.
+STOP_REASONS = (
+    "Performance goal met.",
+    "Maximum epoch reached.",
+    "Minimum gradient reached.",
+    "Maximum MU reached.",
+    "Validation stop.",
+)
+
+_MU_FLOOR = 1e-20
+_ERROR_UNITS = ("original", "normalised")
+
+
+@dataclass(frozen=True)
+class TrainingRecord:
+    """What ``trainlm`` records, one entry per epoch 0 .. ``epochs``.
+
+    Attributes
+    ----------
+    epoch : numpy.ndarray of int
+    perf, vperf, tperf : numpy.ndarray
+        Training, validation and test MSE (in the training's error units:
+        m^2 by default) at the start of each epoch.
+    mu, gradient : numpy.ndarray
+        mu and the MSE gradient norm at the start of each epoch.
+    val_fail : numpy.ndarray of int
+    best_epoch : int
+        Epoch whose weights are returned (lowest validation MSE).
+    stop_reason : str
+        One of :data:`STOP_REASONS`.
+    seconds : float
+        Wall time of the training.
+    n_parameters : int
+    error_units : str
+    """
+
+    epoch: np.ndarray
+    perf: np.ndarray
+    vperf: np.ndarray
+    tperf: np.ndarray
+    mu: np.ndarray
+    gradient: np.ndarray
+    val_fail: np.ndarray
+    best_epoch: int
+    stop_reason: str
+    seconds: float
+    n_parameters: int
+    error_units: str = "original"
+    parameters: dict = field(default_factory=dict)
+
+    @property
+    def epochs(self) -> int:
+        """Number of epochs run (Levenberg-Marquardt iterations)."""
+        return int(self.epoch[-1])
+
+    def to_frame(self):
+        """The per-epoch record as a pandas DataFrame indexed by epoch."""
+        import pandas as pd
+
+        return pd.DataFrame({"train": self.perf, "validation": self.vperf, "test": self.tperf,
+                             "mu": self.mu, "gradient": self.gradient, "val_fail": self.val_fail},
+                            index=pd.Index(self.epoch, name="epoch"))
+
+
+# --- the problem in the network's normalised coordinates -------------------------------
+class _Problem:
+    """Inputs and targets of one training, processed once."""
+
+    def __init__(self, network: Network, inputs, targets, split, error_units):
+        x = finite_array(inputs, "inputs", ndim=2)
+        t = finite_array(targets, "targets", ndim=2)
+        if x.shape[1] != network.n_inputs or t.shape[1] != network.n_outputs or x.shape[0] != t.shape[0]:
+            raise InputError(f"inputs and targets must have shapes (n, {network.n_inputs}) and "
+                             f"(n, {network.n_outputs}), got {x.shape} and {t.shape}")
+        self.net = network
+        self.act = network.activation
+        self.pieces = network.activation.pieces
+        self.n_in = network.input_keep.size
+        self.hidden = network.hidden
+        self.n_out = network.output_keep.size
+        self.X1 = np.vstack([network.normalised_inputs(x), np.ones((1, x.shape[0]))])
+        self.Tn = network.output_scaling.apply(t.T[network.output_keep])
+        if error_units == "original":
+            self.s = 1.0 / network.output_scaling.gain
+        else:
+            self.s = np.ones(self.n_out)
+        self.s2 = self.s ** 2
+        self.Ts = self.s[:, None] * self.Tn  # targets in the error units, offset by the mapping
+        removed = np.setdiff1d(np.arange(network.n_outputs), network.output_keep)
+        # Removed (constant) outputs: errors independent of the weights, in metres.
+        const_err = t.T[removed] - network.output_constants[removed, None]
+        self.const_sq = np.sum(const_err ** 2, axis=0)  # per sample
+        self.split = [np.asarray(s, dtype=int) for s in split]
+        self.n_elements = [idx.size * network.n_outputs for idx in self.split]
+        self.unit = np.repeat(np.arange(self.hidden), self.pieces * (self.n_in + 1))
+        self.n1 = network.W1.size + network.b1.size
+
+        # Contiguous copies of each split (columns in split order), for speed.
+        self.block = {}
+        rest = np.concatenate(self.split[1:])
+        for name, idx in zip(("train", "val", "test", "rest"), self.split + [rest]):
+            self.block[name] = (np.ascontiguousarray(self.X1[:, idx]),
+                                np.ascontiguousarray(self.Ts[:, idx]), float(self.const_sq[idx].sum()))
+        self.block["all"] = (self.X1, self.Ts, float(self.const_sq.sum()))
+
+    def unpack(self, theta):
+        n1 = self.n1
+        W1b = theta[:n1].reshape(self.hidden * self.pieces, self.n_in + 1)
+        W2b = theta[n1:].reshape(self.n_out, self.hidden + 1)
+        return W1b, W2b
+
+    def forward(self, theta, X1, Ts, derivative=True):
+        """(inputs, net inputs, hidden outputs, da/dn, errors) of the columns ``X1``.
+
+        ``Ts`` are the matching columns of :attr:`Ts`; the errors are in the
+        training's units (metres by default).
+        """
+        W1b, W2b = self.unpack(theta)
+        n = W1b @ X1
+        a, dadn = self.act.forward(n, derivative=derivative)
+        e = (self.s[:, None] * W2b[:, :-1]) @ a
+        e += (self.s * W2b[:, -1])[:, None]
+        np.subtract(Ts, e, out=e)
+        return X1, n, a, dadn, e
+
+    def with_derivative(self, fw):
+        """``fw`` with da/dn filled in."""
+        X1, n, a, dadn, En = fw
+        if dadn is None:
+            dadn = self.act.forward(n)[1]
+        return X1, n, a, dadn, En
+
+    @staticmethod
+    def sse(e, const=0.0):
+        e = e.ravel() if e.flags.c_contiguous else e.ravel(order="K")
+        return float(e @ e) + const
+
+
+def _columns(fw, idx):
+    return tuple(None if v is None else v[:, idx] for v in fw)
+
+
+# --- the exact step, fast ----------------------------------------------------------------
+class _Normal:
+    """The mu-independent parts of J'J and J'e at one point, from the layer matrices."""
+
+    def __init__(self, prob: _Problem, theta, fw):
+        X1, _, a, dadn, e = fw
+        _, W2b = prob.unpack(theta)
+        W2 = W2b[:, :-1]
+        H, L, q = prob.hidden, prob.pieces * (prob.n_in + 1), X1.shape[1]
+        s, s2 = prob.s, prob.s2
+        Ht = np.vstack([a, np.ones((1, q))])
+        # Z[p, q]: derivative of hidden unit unit[p]'s output with respect to parameter p.
+        Z = (dadn[:, None, :] * X1[None, :, :]).reshape(H * L, q)
+        lam, V = scipy.linalg.eigh(Ht @ Ht.T, driver="evd", check_finite=False)  # G = H~ H~'
+        self.lam = np.maximum(lam, 0.0)  # G is positive semi-definite; clip rounding
+        self.V = V
+        ZZC = Z @ np.vstack([Z, Ht]).T                        # [Z Z', Z H~'] in one product
+        C = ZZC[:, H * L:]
+        Ct = C @ V
+        M = W2.T @ (s2[:, None] * W2)
+        self.g2 = s[:, None] * (e @ Ht.T)                     # J'e, output block
+        R = (s[:, None] * W2).T @ e
+        self.g1 = np.einsum("jaq,jq->ja", Z.reshape(H, L, q), R).ravel()
+        self.A0 = ZZC[:, :H * L] * M[np.ix_(prob.unit, prob.unit)]
+        self.C, self.Ct3 = C, Ct.reshape(H, L, -1)
+        self.g2t = self.g2 @ V
+        self.W2, self.W2T = W2, np.ascontiguousarray(W2.T)
+        self.W2W2 = (self.W2T[:, None, :] * self.W2T[None, :, :]).reshape(H * H, -1)
+        self.s2, self.s4 = s2, s2 * s2
+        self.H, self.L = H, L
+        self.unit = prob.unit
+        self.je_norm = float(np.sqrt(self.g1 @ self.g1 + np.sum(self.g2 * self.g2)))
+
+    def solve(self, mu: float) -> np.ndarray:
+        """The exact step (J'J + mu I)^-1 J'e."""
+        H, L, s2 = self.H, self.L, self.s2
+        den = s2[:, None] * self.lam[None, :] + mu       # eigenvalues of the output blocks
+        w4 = self.s4[:, None] / den
+        # K[j, k, m] = sum_o W2[o, j] W2[o, k] s_o^4 / (s_o^2 lambda_m + mu)
+        K = (self.W2W2 @ w4).reshape(H, H, -1)
+        # Schur correction: sum_m Ct[j, a, m] K[j, k, m] Ct[k, b, m]
+        Ct = self.Ct3
+        S = Ct[:, None, :, :] * K[:, :, None, :]                        # (j, k, a, m)
+        corr = (S @ Ct.transpose(0, 2, 1)[None, :, :, :]).transpose(0, 2, 1, 3)
+        schur = self.A0 - corr.reshape(H * L, H * L)
+        schur[np.diag_indices_from(schur)] += mu
+        T = self.W2T @ (s2[:, None] * self.g2t / den)     # (hidden, hidden+1)
+        rhs = self.g1 - np.einsum("jam,jm->ja", Ct, T).ravel()
+        x1 = np.linalg.solve(schur, rhs)
+        Q1 = np.einsum("jal,ja->jl", self.C.reshape(H, L, -1), x1.reshape(H, L))
+        r2 = self.g2 - s2[:, None] * (self.W2 @ Q1)
+        x2 = ((r2 @ self.V) / den) @ self.V.T
+        return np.concatenate([x1, x2.ravel()])
+
+
+def _single_batch(network, inputs, targets, error_units):
+    error_units = choice(error_units, "error_units", _ERROR_UNITS)
+    n = np.asarray(inputs).shape[0] if np.ndim(inputs) == 2 else 0
+    return _Problem(network, inputs, targets, [np.arange(n)] * 3, error_units)
+
+
+def lm_step(network: Network, inputs, targets, mu: float, error_units: str = "original") -> np.ndarray:
+    """One exact Levenberg-Marquardt step on all given samples, by the fast method.
+
+    Parameters
+    ----------
+    network : Network
+    inputs, targets : array_like
+        Samples (rows) the step is computed on.
+    mu : float
+        Damping (> 0).
+    error_units : {'original', 'normalised'}
+
+    Returns
+    -------
+    numpy.ndarray, shape (network.n_parameters,)
+        ``(J'J + mu I)^-1 J'e`` in the order of :meth:`Network.parameters`.
+    """
+    mu = real(mu, "mu", minimum=0.0, strict_minimum=True)
+    prob = _single_batch(network, inputs, targets, error_units)
+    theta = network.parameters()
+    with single_threaded_blas():
+        return _Normal(prob, theta, prob.forward(theta, prob.X1, prob.Ts)).solve(mu)
+
+
+def jacobian(network: Network, inputs, error_units: str = "original") -> np.ndarray:
+    """The Jacobian of the kept outputs, explicitly (the dense reference).
+
+    Rows are (output ``o``, sample ``q``) in that order, columns the
+    parameters in the order of :meth:`Network.parameters`; units follow
+    ``error_units`` (metres per parameter unit by default). Built from the
+    chain rule of the network, not from the fast method's factorisation.
+
+    Returns
+    -------
+    numpy.ndarray, shape (kept outputs * n_samples, n_parameters)
+    """
+    x = finite_array(inputs, "inputs", ndim=2)
+    prob = _single_batch(network, x, np.zeros((x.shape[0], network.n_outputs)), error_units)
+    theta = network.parameters()
+    X1, _, a, dadn, _ = prob.forward(theta, prob.X1, prob.Ts)
+    Ht = np.vstack([a, np.ones((1, a.shape[1]))])
+    W2 = network.W2
+    q = X1.shape[1]
+    O, H1 = network.W2.shape[0], network.hidden + 1
+    # d y[o, q] / d W1b[r, i] = s_o * W2[o, unit(r)] * dadn[r, q] * X1[i, q]
+    unit_r = np.repeat(np.arange(network.hidden), prob.pieces)
+    d_hidden = (prob.s[:, None, None, None] * W2[:, unit_r][:, None, :, None]
+                * (dadn.T[None, :, :, None] * X1.T[None, :, None, :]))
+    J1 = d_hidden.reshape(O * q, -1)
+    # d y[o, q] / d W2b[o', l] = delta(o, o') * s_o * Ht[l, q]
+    J2 = np.zeros((O, q, O, H1))
+    J2[np.arange(O), :, np.arange(O), :] = prob.s[:, None, None] * Ht.T[None, :, :]
+    return np.hstack([J1, J2.reshape(O * q, O * H1)])
+
+
+def dense_lm_step(network: Network, inputs, targets, mu: float, error_units: str = "original",
+                  J=None) -> np.ndarray:
+    """The Levenberg-Marquardt step by the dense formula, ``solve(J'J + mu I, J'e)``.
+
+    ``J`` defaults to :func:`jacobian`; pass another (e.g. finite differences)
+    to compare. The reference for the fast :func:`lm_step`.
+    """
+    mu = real(mu, "mu", minimum=0.0, strict_minimum=True)
+    if J is None:
+        J = jacobian(network, inputs, error_units)
+    prob = _single_batch(network, inputs, targets, error_units)
+    e = prob.forward(network.parameters(), prob.X1, prob.Ts)[4].ravel()
+    JJ = J.T @ J
+    JJ[np.diag_indices_from(JJ)] += mu
+    return np.linalg.solve(JJ, J.T @ e)
+
+
+# --- training -----------------------------------------------------------------------------
+def _parameters(epochs, goal, max_fail, min_grad, mu, mu_dec, mu_inc, mu_max) -> dict:
+    p = {
+        "epochs": positive_int(epochs, "epochs"),
+        "goal": real(goal, "goal", minimum=0.0),
+        "max_fail": positive_int(max_fail, "max_fail"),
+        "min_grad": real(min_grad, "min_grad", minimum=0.0),
+        "mu": real(mu, "mu", minimum=0.0, strict_minimum=True),
+        "mu_dec": real(mu_dec, "mu_dec", minimum=0.0, maximum=1.0, strict_minimum=True),
+        "mu_inc": real(mu_inc, "mu_inc", minimum=1.0, strict_minimum=True),
+        "mu_max": real(mu_max, "mu_max", minimum=0.0, strict_minimum=True),
+    }
+    if p["mu_dec"] == 1.0:
+        raise InputError("mu_dec must be a finite number in (0, 1), got 1")
+    return p
+
+
+def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, goal: float = 0.0,
+             max_fail: int = 6, min_grad: float = 1e-7, mu: float = 1e-3, mu_dec: float = 0.1,
+             mu_inc: float = 10.0, mu_max: float = 1e10, error_units: str = "original"):
+    """Train ``network`` with MATLAB ``trainlm`` (see the module docstring for the rules).
+
+    Parameters
+    ----------
+    network : Network
+        Initialised network (:func:`uavstudy.prediction.fitnet`).
+    inputs, targets : array_like, shapes (n, n_inputs) and (n, n_outputs)
+    split : (train, val, test) index arrays
+        From :func:`uavstudy.prediction.dividerand`; each non-empty.
+    epochs, goal, max_fail, min_grad, mu, mu_dec, mu_inc, mu_max
+        ``trainlm`` parameters, MATLAB's defaults.
+    error_units : {'original', 'normalised'}
+        Errors in metres (MATLAB's default) or in normalised output units.
+
+    Returns
+    -------
+    network : Network
+        The weights of the best validation epoch.
+    record : TrainingRecord
+
+    Examples
+    --------
+    >>> from uavstudy.data import generate_swarm
+    >>> from uavstudy.prediction import dividerand, fitnet, prediction_problem
+    >>> x, t = prediction_problem(generate_swarm(60, seed=0), "z")
+    >>> split = dividerand(60, rng=0)
+    >>> net, rec = train_lm(fitnet(x, t, hidden=3, train_index=split[0], rng=0), x, t, split, epochs=20)
+    >>> rec.stop_reason in STOP_REASONS, bool(rec.perf[-1] < rec.perf[0])
+    (True, True)
+    """
+    params = _parameters(epochs, goal, max_fail, min_grad, mu, mu_dec, mu_inc, mu_max)
+    error_units = choice(error_units, "error_units", _ERROR_UNITS)
+    if len(split) != 3:
+        raise InputError("split must hold three index arrays: train, validation, test")
+    n = np.asarray(inputs).shape[0] if np.ndim(inputs) == 2 else -1
+    for name, idx in zip(("training", "validation", "test"), split):
+        idx = np.asarray(idx)
+        if idx.size == 0:
+            raise InputError(f"the {name} set is empty; every set needs >= 1 sample")
+        if idx.dtype.kind not in "iu" or idx.min() < 0 or idx.max() >= n:
+            raise InputError(f"the {name} indices must be integers in [0, {n - 1}]")
+    start = time.perf_counter()
+    prob = _Problem(network, inputs, targets, split, error_units)
+    with single_threaded_blas():
+        theta, record = _levenberg_marquardt(prob, params)
+    record = TrainingRecord(**{**record, "seconds": time.perf_counter() - start,
+                               "n_parameters": network.n_parameters, "error_units": error_units,
+                               "parameters": params})
+    return network.with_parameters(theta), record
+
+
+def _levenberg_marquardt(prob: _Problem, params: dict):
+    """The trainlm loop; returns the best parameters and the record's fields."""
+    tr_idx, va_idx, te_idx = prob.split
+    n_tr, n_va, n_te = prob.n_elements
+    whole = not prob.act.elementwise  # evaluate the whole data set at once
+
+    X_tr, T_tr, c_tr = prob.block["train"]
+    X_re, T_re, _ = prob.block["rest"]  # validation, then test
+    c_va, c_te = prob.block["val"][2], prob.block["test"][2]
+    n_val = va_idx.size
+
+    def evaluate_train(theta, derivative=False):
+        # The training MSE (and, for whole-matrix activations, every sample's errors).
+        if whole:
+            fw_all = prob.forward(theta, prob.X1, prob.Ts, derivative)
+            fw = _columns(fw_all, tr_idx)
+            return fw, prob.sse(fw[4], c_tr) / n_tr, fw_all
+        fw = prob.forward(theta, X_tr, T_tr, derivative)
+        return fw, prob.sse(fw[4], c_tr) / n_tr, None
+
+    def evaluate_rest(theta, fw_all):
+        # Validation and test MSE.
+        if whole:
+            return (prob.sse(fw_all[4][:, va_idx], c_va) / n_va,
+                    prob.sse(fw_all[4][:, te_idx], c_te) / n_te)
+        e = prob.forward(theta, X_re, T_re, False)[4]
+        return prob.sse(e[:, :n_val], c_va) / n_va, prob.sse(e[:, n_val:], c_te) / n_te
+
+    def normal_equations(theta, fw, fw_all):
+        if whole:
+            fw = _columns(prob.with_derivative(fw_all), tr_idx)
+        return _Normal(prob, theta, prob.with_derivative(fw))
+
+    theta = prob.net.parameters()
+    fw, perf, fw_all = evaluate_train(theta)
+    vperf, tperf = evaluate_rest(theta, fw_all)
+    normal = normal_equations(theta, fw, fw_all)
+    gradient = 2.0 * normal.je_norm / n_tr
+    best_theta, best_vperf, best_epoch, val_fail = theta, vperf, 0, 0
+    mu = params["mu"]
+    rows = []
+    stop = ""
+    for epoch in range(params["epochs"] + 1):
+        if perf <= params["goal"]:
+            stop = STOP_REASONS[0]
+        elif epoch == params["epochs"]:
+            stop = STOP_REASONS[1]
+        elif gradient <= params["min_grad"]:
+            stop = STOP_REASONS[2]
+        elif mu >= params["mu_max"]:
+            stop = STOP_REASONS[3]
+        elif val_fail >= params["max_fail"]:
+            stop = STOP_REASONS[4]
+        rows.append((epoch, perf, vperf, tperf, mu, gradient, val_fail))
+        if stop:
+            break
+        accepted = False
+        while mu <= params["mu_max"]:
+            with np.errstate(all="ignore"):
+                try:
+                    dX = normal.solve(mu)
+                except np.linalg.LinAlgError:
+                    dX = None
+            if dX is not None and np.all(np.isfinite(dX)):
+                theta2 = theta + dX
+                with np.errstate(all="ignore"):
+                    fw2, perf2, fw_all2 = evaluate_train(theta2)
+                if perf2 < perf:
+                    theta, fw, perf, fw_all = theta2, fw2, perf2, fw_all2
+                    mu = max(mu * params["mu_dec"], _MU_FLOOR)
+                    accepted = True
+                    break
+            mu *= params["mu_inc"]
+        if accepted:
+            vperf, tperf = evaluate_rest(theta, fw_all)
+            normal = normal_equations(theta, fw, fw_all)
+            gradient = 2.0 * normal.je_norm / n_tr
+        if vperf < best_vperf:
+            best_theta, best_vperf, best_epoch, val_fail = theta, vperf, epoch + 1, 0
+        elif vperf > best_vperf:
+            val_fail += 1
+    cols = np.array(rows, dtype=float).T
+    return best_theta, dict(
+        epoch=cols[0].astype(int), perf=cols[1], vperf=cols[2], tperf=cols[3], mu=cols[4],
+        gradient=cols[5], val_fail=cols[6].astype(int), best_epoch=best_epoch, stop_reason=stop)

@@ -1,0 +1,75 @@
+"""The paper's five error measures (Table 4), in metres.
+
+Paper, section 4, Table 4; SPEC section 2. With ``y`` the targets and
+``y_hat`` the predictions, over all ``n`` test values (UAVs x samples):
+
+* MSE = mean((y - y_hat)^2), m^2; RMSE = sqrt(MSE), m; MAE = mean|y - y_hat|, m;
+* MAPE = mean(|y - y_hat| / |y|) x 100 %;
+* SMAPE = mean(2 |y - y_hat| / (|y| + |y_hat|)) x 100 %.
+
+MAPE and SMAPE are undefined where their denominator is 0 (z is exactly 0 at
+take-off and landing). The rule used here: **terms whose denominator is 0 are
+left out** of the mean, and the number left out is reported with the
+metric (``mape_left_out``, ``smape_left_out``). A SMAPE term with
+``y = y_hat = 0`` is a perfect prediction, so leaving it out makes SMAPE
+larger, never smaller, than counting it as 0.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import InputError, finite_array
+
+__all__ = ["METRICS", "regression_metrics"]
+
+#: The metric names, in the paper's order (Table 4).
+METRICS = ("mse", "rmse", "mae", "mape", "smape")
+
+
+def regression_metrics(targets, predictions) -> dict:
+    """MSE, RMSE, MAE, MAPE and SMAPE of ``predictions`` against ``targets``.
+
+    Parameters
+    ----------
+    targets, predictions : array_like
+        Same shape; every value is one term (e.g. test UAVs x 201 samples), metres.
+
+    Returns
+    -------
+    dict
+        ``mse`` (m^2), ``rmse`` (m), ``mae`` (m), ``mape`` (%), ``smape`` (%),
+        ``n`` (terms), ``mape_left_out`` and ``smape_left_out`` (terms left
+        out for a zero denominator). A percentage is NaN when every term was
+        left out.
+
+    Examples
+    --------
+    >>> m = regression_metrics([0.0, 2.0, 4.0], [0.0, 1.0, 4.0])
+    >>> round(m["mse"], 4), round(m["mape"], 1), m["mape_left_out"], m["smape_left_out"]
+    (0.3333, 25.0, 1, 1)
+    >>> round(m["smape"], 2)
+    33.33
+    """
+    y = finite_array(targets, "targets")
+    y_hat = finite_array(predictions, "predictions")
+    if y.shape != y_hat.shape:
+        raise InputError(f"targets and predictions must have the same shape, got {y.shape} and {y_hat.shape}")
+    y, y_hat = y.ravel(), y_hat.ravel()
+    err = np.abs(y - y_hat)
+    mse = float(np.mean(err ** 2))
+    ape_ok = y != 0
+    sape_den = np.abs(y) + np.abs(y_hat)
+    sape_ok = sape_den != 0
+    mape = float(np.mean(err[ape_ok] / np.abs(y[ape_ok])) * 100.0) if ape_ok.any() else float("nan")
+    smape = (float(np.mean(2.0 * err[sape_ok] / sape_den[sape_ok]) * 100.0)
+             if sape_ok.any() else float("nan"))
+    return {
+        "mse": mse,
+        "rmse": float(np.sqrt(mse)),
+        "mae": float(np.mean(err)),
+        "mape": mape,
+        "smape": smape,
+        "n": int(y.size),
+        "mape_left_out": int(np.count_nonzero(~ape_ok)),
+        "smape_left_out": int(np.count_nonzero(~sape_ok)),
+    }
