@@ -8,6 +8,9 @@ parts:
   - caption: Foundations
     chapters:
       - file: notebooks/01_data_generation
+  - caption: Collision handling
+    chapters:
+      - file: notebooks/04_icdab_safe_radius
   - caption: Other
     chapters:
       - file: book/references

@@ -38,10 +38,10 @@ def register(sub) -> None:
         p.add_argument("--alignment", choices=ALIGNMENTS, default="centred",
                        help="centred: window centred on the collision, take-off and landing "
                             "samples fixed; as_coded: the authors' loop (default: centred)")
-        p.add_argument("--ground", choices=GROUND_RULES, default="present",
+        p.add_argument("--ground", choices=GROUND_RULES, default="absent",
                        help="before launch a UAV waits on its start point and after landing "
                             "stays at its destination (present), or is not in the airspace "
-                            "(absent) (default: present)")
+                            "(absent) (default: absent)")
         p.add_argument("--no-verify", dest="verify", action="store_false",
                        help="skip the search for a safe delay between batches")
 

@@ -117,7 +117,7 @@ class ICDABResult:
 def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *,
               limit: int = 10, mode: str = "modified", k: int = 5, direction: str = "z",
               alignment: str = "centred", threshold: float | None = None,
-              ground: str = "present", budget: int = DEFAULT_BUDGET, verify: bool = True,
+              ground: str = "absent", budget: int = DEFAULT_BUDGET, verify: bool = True,
               max_delay: float | None = None) -> ICDABResult:
     """Run the whole ICDAB: detect, avoid, batch, verify.
 
@@ -283,7 +283,7 @@ def cascade_example(data, collision_radius: float = 0.5, small: float = 0.5, lar
 
 def sweep_safe_distance(data, values, collision_radius: float = 0.5, *, limit: int = 10,
                         k: int = 5, direction: str = "z", alignment: str = "centred",
-                        threshold: float | None = None, ground: str = "present",
+                        threshold: float | None = None, ground: str = "absent",
                         verify: bool = True, progress: bool = False):
     """ICDAB (modified mode) at every safe distance in ``values`` (the paper's Table 9).
 

@@ -6,14 +6,15 @@ schedule is safe when it finds no collision at all.
 
 What a UAV does outside its flight is a choice (``ground``):
 
-* ``'present'`` (default): before its launch it waits on the ground at its
-  start point, after landing it stays at its destination, and its collision
-  sphere counts there like anywhere else. Two UAVs of different batches whose
-  start (or destination) points are closer than the threshold then always
-  collide -- one is on its pad when the other takes off next to it -- so no
-  delay makes such a schedule safe.
-* ``'absent'``: a UAV is in the airspace only from its launch to its landing
-  (brought to the pad at launch and cleared from it on landing).
+* ``'absent'`` (default): a UAV is in the airspace only from its launch to its
+  landing (brought to the pad at launch and cleared from it on landing), as
+  in batched take-off, where a UAV on the ground is not a flight conflict.
+* ``'present'``: before its launch it waits on the ground at its start point,
+  after landing it stays at its destination, and its collision sphere counts
+  there like anywhere else. Two UAVs of different batches whose start (or
+  destination) points are closer than the threshold then always collide --
+  one is on its pad when the other takes off next to it -- so no delay makes
+  such a schedule safe. The study reports it beside the default.
 
 Delays are whole multiples of the sample period, so every check compares
 positions at the samples the paths were given at.
@@ -74,7 +75,7 @@ def _batch_index(batches, n: int) -> np.ndarray:
     return bidx
 
 
-def schedule_positions(positions, batches, delay_samples: int, ground: str = "present"):
+def schedule_positions(positions, batches, delay_samples: int, ground: str = "absent"):
     """Every UAV on one clock, batch ``b`` launched ``b * delay_samples`` samples late.
 
     Parameters
@@ -94,10 +95,10 @@ def schedule_positions(positions, batches, delay_samples: int, ground: str = "pr
     Examples
     --------
     >>> p = np.zeros((2, 3, 3)); p[:, :, 0] = [0.0, 1.0, 2.0]
-    >>> g, act = schedule_positions(p, [[0], [1]], 2)
+    >>> g, act = schedule_positions(p, [[0], [1]], 2, "present")
     >>> g[1, :, 0].tolist(), act[1].tolist()
     ([0.0, 0.0, 0.0, 1.0, 2.0], [True, True, True, True, True])
-    >>> schedule_positions(p, [[0], [1]], 2, "absent")[1][1].tolist()
+    >>> schedule_positions(p, [[0], [1]], 2)[1][1].tolist()
     [False, False, True, True, True]
     """
     pos = finite_array(positions, "positions", shape=(None, None, 3))
@@ -191,7 +192,7 @@ class ScheduleResult:
 
 
 def verify_schedule(positions, batches, delay_samples: int, collision_radius: float = 0.5,
-                    threshold: float | None = None, ground: str = "present",
+                    threshold: float | None = None, ground: str = "absent",
                     method: str = "fast") -> CollisionReport:
     """Detection over all UAVs of a schedule together (the safety proof).
 
@@ -206,7 +207,7 @@ def verify_schedule(positions, batches, delay_samples: int, collision_radius: fl
 
 
 def collision_curve(positions, batches, max_delay_samples: int, collision_radius: float = 0.5,
-                    threshold: float | None = None, ground: str = "present"):
+                    threshold: float | None = None, ground: str = "absent"):
     """Colliding pairs of the whole schedule for every delay 0 .. ``max_delay_samples``.
 
     Returns
@@ -327,7 +328,7 @@ def _close(points: np.ndarray, bidx: np.ndarray, thr2: float) -> set:
 
 
 def smallest_safe_delay(positions, batches, times=None, collision_radius: float = 0.5,
-                        threshold: float | None = None, ground: str = "present",
+                        threshold: float | None = None, ground: str = "absent",
                         max_delay: float | None = None) -> ScheduleResult:
     """The smallest delay between batches that makes the whole schedule collision-free.
 
