@@ -51,7 +51,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg
+from scipy.linalg.lapack import dposv as _posv
+from scipy.linalg.lapack import dsyevd as _syevd
 
 from .._checks import InputError, choice, finite_array, positive_int, real
 from ._blas import single_threaded_blas
@@ -174,6 +175,26 @@ class _Problem:
         self.split = [np.asarray(s, dtype=int) for s in split]
         self.n_elements = [idx.size * network.n_outputs for idx in self.split]
         self.unit = np.repeat(np.arange(self.hidden), self.pieces * (self.n_in + 1))
+        self.unit_ix = np.ix_(self.unit, self.unit)
+        # Index tables of the closed-form products (see _Normal).
+        n_rows, n_cols = self.hidden * self.pieces, self.n_in + 1
+        self.unit_of_row = np.repeat(np.arange(self.hidden), self.pieces)
+        self.row_pairs = np.triu_indices(n_rows)
+        self.in_pairs = np.triu_indices(n_cols)
+        rp = np.zeros((n_rows, n_rows), dtype=int)
+        rp[self.row_pairs] = np.arange(self.row_pairs[0].size)
+        rp = np.maximum(rp, rp.T)
+        ip = np.zeros((n_cols, n_cols), dtype=int)
+        ip[self.in_pairs] = np.arange(self.in_pairs[0].size)
+        ip = np.maximum(ip, ip.T)
+        r_of = np.repeat(np.arange(n_rows), n_cols)        # parameter p = (r, a)
+        a_of = np.tile(np.arange(n_cols), n_rows)
+        self.zz_index = (rp[np.ix_(r_of, r_of)] * self.in_pairs[0].size
+                         + ip[np.ix_(a_of, a_of)])
+        self.pairs = np.triu_indices(self.hidden)
+        pair = np.zeros((self.hidden, self.hidden), dtype=int)
+        pair[self.pairs] = np.arange(self.pairs[0].size)
+        self.pair_of = np.maximum(pair, pair.T).ravel()
         self.n1 = network.W1.size + network.b1.size
 
         # Contiguous copies of each split (columns in split order), for speed.
@@ -181,7 +202,7 @@ class _Problem:
         rest = np.concatenate(self.split[1:])
         for name, idx in zip(("train", "val", "test", "rest"), self.split + [rest]):
             self.block[name] = (np.ascontiguousarray(self.X1[:, idx]),
-                                np.ascontiguousarray(self.Ts[:, idx]), float(self.const_sq[idx].sum()))
+                                np.asfortranarray(self.Ts[:, idx]), float(self.const_sq[idx].sum()))
         self.block["all"] = (self.X1, self.Ts, float(self.const_sq.sum()))
 
     def unpack(self, theta):
@@ -191,29 +212,60 @@ class _Problem:
         return W1b, W2b
 
     def forward(self, theta, X1, Ts, derivative=True):
-        """(inputs, net inputs, hidden outputs, da/dn, errors) of the columns ``X1``.
+        """(inputs, net inputs, H~, da/dn, errors) of the columns ``X1``.
 
+        ``H~`` is the hidden layer's output with a row of ones appended;
         ``Ts`` are the matching columns of :attr:`Ts`; the errors are in the
         training's units (metres by default).
         """
         W1b, W2b = self.unpack(theta)
         n = W1b @ X1
         a, dadn = self.act.forward(n, derivative=derivative)
-        e = (self.s[:, None] * W2b[:, :-1]) @ a
-        e += (self.s * W2b[:, -1])[:, None]
+        Ht = np.empty((a.shape[0] + 1, a.shape[1]))
+        Ht[:-1] = a
+        Ht[-1] = 1.0
+        e = (self.s[:, None] * W2b) @ Ht
         np.subtract(Ts, e, out=e)
-        return X1, n, a, dadn, e
+        return X1, n, Ht, dadn, e
+
+    def forward_bounded(self, theta, X1, Ts, bound, out=None):
+        """:meth:`forward` without da/dn, and its SSE; stops early above ``bound``.
+
+        The errors of the first quarter of the columns are summed first; when
+        that partial SSE already reaches ``bound`` the full SSE must too (the
+        terms are non-negative), so the step is rejected without computing
+        the rest: ``(None, partial)``. Otherwise ``(fw, sse)``. ``out`` is an
+        optional Fortran-ordered buffer for the errors.
+        """
+        W1b, W2b = self.unpack(theta)
+        n = W1b @ X1
+        a, _ = self.act.forward(n, derivative=False)
+        q = a.shape[1]
+        Ht = np.empty((a.shape[0] + 1, q))
+        Ht[:-1] = a
+        Ht[-1] = 1.0
+        W2s = self.s[:, None] * W2b
+        e = np.empty((W2s.shape[0], q), order="F") if out is None else out
+        total = 0.0
+        for cols in (slice(0, max(q // 4, 1)), slice(max(q // 4, 1), q)):
+            part = e[:, cols]
+            np.matmul(W2s, Ht[:, cols], out=part)
+            np.subtract(Ts[:, cols], part, out=part)
+            total += self.sse(part)
+            if total >= bound:
+                return None, total
+        return (X1, n, Ht, None, e), total
 
     def with_derivative(self, fw):
         """``fw`` with da/dn filled in."""
-        X1, n, a, dadn, En = fw
+        X1, n, Ht, dadn, e = fw
         if dadn is None:
             dadn = self.act.forward(n)[1]
-        return X1, n, a, dadn, En
+        return X1, n, Ht, dadn, e
 
     @staticmethod
     def sse(e, const=0.0):
-        e = e.ravel() if e.flags.c_contiguous else e.ravel(order="K")
+        e = e.ravel(order="K")
         return float(e @ e) + const
 
 
@@ -226,33 +278,42 @@ class _Normal:
     """The mu-independent parts of J'J and J'e at one point, from the layer matrices."""
 
     def __init__(self, prob: _Problem, theta, fw):
-        X1, _, a, dadn, e = fw
+        X1, _, Ht, dadn, e = fw
         _, W2b = prob.unpack(theta)
         W2 = W2b[:, :-1]
         H, L, q = prob.hidden, prob.pieces * (prob.n_in + 1), X1.shape[1]
         s, s2 = prob.s, prob.s2
-        Ht = np.vstack([a, np.ones((1, q))])
-        # Z[p, q]: derivative of hidden unit unit[p]'s output with respect to parameter p.
-        Z = (dadn[:, None, :] * X1[None, :, :]).reshape(H * L, q)
-        lam, V = scipy.linalg.eigh(Ht @ Ht.T, driver="evd", check_finite=False)  # G = H~ H~'
+        # With Z[(r, a), q] = dadn[r, q] X1[a, q], the derivative of hidden unit
+        # unit(r)'s output with respect to W1b[r, a], never formed:
+        lam, V, info = _syevd(Ht @ Ht.T)                      # G = H~ H~'
+        if info:
+            raise np.linalg.LinAlgError("eigendecomposition of H~ H~' failed")
         self.lam = np.maximum(lam, 0.0)  # G is positive semi-definite; clip rounding
         self.V = V
-        ZZC = Z @ np.vstack([Z, Ht]).T                        # [Z Z', Z H~'] in one product
-        C = ZZC[:, H * L:]
+        # Z Z' from the products of pairs of rows: sum_q dadn_r dadn_r' X1_a X1_b
+        DD = dadn[prob.row_pairs[0]] * dadn[prob.row_pairs[1]]
+        XX = X1[prob.in_pairs[0]] * X1[prob.in_pairs[1]]
+        ZZ = (DD @ XX.T).ravel()[prob.zz_index]
+        # C = Z H~', from X1_a H~_l
+        XH = (X1[:, None, :] * Ht[None, :, :]).reshape(-1, q)
+        C = (dadn @ XH.T).reshape(H * L, -1)
         Ct = C @ V
         M = W2.T @ (s2[:, None] * W2)
         self.g2 = s[:, None] * (e @ Ht.T)                     # J'e, output block
         R = (s[:, None] * W2).T @ e
-        self.g1 = np.einsum("jaq,jq->ja", Z.reshape(H, L, q), R).ravel()
-        self.A0 = ZZC[:, :H * L] * M[np.ix_(prob.unit, prob.unit)]
+        R_rows = R[prob.unit_of_row] * dadn                   # (hidden * pieces, samples)
+        self.g1 = (R_rows @ X1.T).ravel()                     # J'e, hidden block
+        self.A0 = ZZ * M[prob.unit_ix]
         self.C, self.Ct3 = C, Ct.reshape(H, L, -1)
         self.g2t = self.g2 @ V
         self.W2, self.W2T = W2, np.ascontiguousarray(W2.T)
-        self.W2W2 = (self.W2T[:, None, :] * self.W2T[None, :, :]).reshape(H * H, -1)
+        # products W2[:, j] * W2[:, k] for j <= k (K is symmetric in j, k)
+        self.W2W2 = self.W2T[prob.pairs[0]] * self.W2T[prob.pairs[1]]
+        self.pair_of = prob.pair_of
         self.s2, self.s4 = s2, s2 * s2
         self.H, self.L = H, L
         self.unit = prob.unit
-        self.je_norm = float(np.sqrt(self.g1 @ self.g1 + np.sum(self.g2 * self.g2)))
+        self.je_norm = float(np.sqrt(self.g1 @ self.g1 + np.vdot(self.g2, self.g2)))
 
     def solve(self, mu: float) -> np.ndarray:
         """The exact step (J'J + mu I)^-1 J'e."""
@@ -260,16 +321,19 @@ class _Normal:
         den = s2[:, None] * self.lam[None, :] + mu       # eigenvalues of the output blocks
         w4 = self.s4[:, None] / den
         # K[j, k, m] = sum_o W2[o, j] W2[o, k] s_o^4 / (s_o^2 lambda_m + mu)
-        K = (self.W2W2 @ w4).reshape(H, H, -1)
+        K = (self.W2W2 @ w4)[self.pair_of].reshape(H, H, -1)
         # Schur correction: sum_m Ct[j, a, m] K[j, k, m] Ct[k, b, m]
         Ct = self.Ct3
         S = Ct[:, None, :, :] * K[:, :, None, :]                        # (j, k, a, m)
         corr = (S @ Ct.transpose(0, 2, 1)[None, :, :, :]).transpose(0, 2, 1, 3)
         schur = self.A0 - corr.reshape(H * L, H * L)
-        schur[np.diag_indices_from(schur)] += mu
+        schur.flat[::H * L + 1] += mu
         T = self.W2T @ (s2[:, None] * self.g2t / den)     # (hidden, hidden+1)
         rhs = self.g1 - np.einsum("jam,jm->ja", Ct, T).ravel()
-        x1 = np.linalg.solve(schur, rhs)
+        # The Schur complement is positive definite: Cholesky, else LU (as MATLAB's backslash).
+        _, x1, info = _posv(schur, rhs)
+        if info:
+            x1 = np.linalg.solve(schur, rhs)
         Q1 = np.einsum("jal,ja->jl", self.C.reshape(H, L, -1), x1.reshape(H, L))
         r2 = self.g2 - s2[:, None] * (self.W2 @ Q1)
         x2 = ((r2 @ self.V) / den) @ self.V.T
@@ -321,8 +385,7 @@ def jacobian(network: Network, inputs, error_units: str = "original") -> np.ndar
     x = finite_array(inputs, "inputs", ndim=2)
     prob = _single_batch(network, x, np.zeros((x.shape[0], network.n_outputs)), error_units)
     theta = network.parameters()
-    X1, _, a, dadn, _ = prob.forward(theta, prob.X1, prob.Ts)
-    Ht = np.vstack([a, np.ones((1, a.shape[1]))])
+    X1, _, Ht, dadn, _ = prob.forward(theta, prob.X1, prob.Ts)
     W2 = network.W2
     q = X1.shape[1]
     O, H1 = network.W2.shape[0], network.hidden + 1
@@ -417,7 +480,8 @@ def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, go
             raise InputError(f"the {name} indices must be integers in [0, {n - 1}]")
     start = time.perf_counter()
     prob = _Problem(network, inputs, targets, split, error_units)
-    with single_threaded_blas():
+    # Trial steps may overflow; they are then rejected, so the warnings are noise.
+    with single_threaded_blas(), np.errstate(all="ignore"):
         theta, record = _levenberg_marquardt(prob, params)
     record = TrainingRecord(**{**record, "seconds": time.perf_counter() - start,
                                "n_parameters": network.n_parameters, "error_units": error_units,
@@ -436,14 +500,20 @@ def _levenberg_marquardt(prob: _Problem, params: dict):
     c_va, c_te = prob.block["val"][2], prob.block["test"][2]
     n_val = va_idx.size
 
-    def evaluate_train(theta, derivative=False):
-        # The training MSE (and, for whole-matrix activations, every sample's errors).
+    # The errors of a point are used by its normal equations as soon as it is accepted,
+    # so one buffer serves every trial.
+    e_buffer = np.empty(T_tr.shape, order="F")
+
+    def evaluate_train(theta, bound=np.inf):
+        # The training MSE (and, for whole-matrix activations, every sample's errors);
+        # an MSE known to reach ``bound`` may be returned before the errors are complete.
         if whole:
-            fw_all = prob.forward(theta, prob.X1, prob.Ts, derivative)
+            fw_all = prob.forward(theta, prob.X1, prob.Ts, False)
             fw = _columns(fw_all, tr_idx)
             return fw, prob.sse(fw[4], c_tr) / n_tr, fw_all
-        fw = prob.forward(theta, X_tr, T_tr, derivative)
-        return fw, prob.sse(fw[4], c_tr) / n_tr, None
+        fw, sse = prob.forward_bounded(theta, X_tr, T_tr, bound * n_tr - c_tr,
+                                       out=e_buffer)
+        return fw, (sse + c_tr) / n_tr, None
 
     def evaluate_rest(theta, fw_all):
         # Validation and test MSE.
@@ -483,15 +553,13 @@ def _levenberg_marquardt(prob: _Problem, params: dict):
             break
         accepted = False
         while mu <= params["mu_max"]:
-            with np.errstate(all="ignore"):
-                try:
-                    dX = normal.solve(mu)
-                except np.linalg.LinAlgError:
-                    dX = None
+            try:
+                dX = normal.solve(mu)
+            except np.linalg.LinAlgError:
+                dX = None
             if dX is not None and np.all(np.isfinite(dX)):
                 theta2 = theta + dX
-                with np.errstate(all="ignore"):
-                    fw2, perf2, fw_all2 = evaluate_train(theta2)
+                fw2, perf2, fw_all2 = evaluate_train(theta2, bound=perf)
                 if perf2 < perf:
                     theta, fw, perf, fw_all = theta2, fw2, perf2, fw_all2
                     mu = max(mu * params["mu_dec"], _MU_FLOOR)

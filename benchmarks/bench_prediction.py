@@ -1,0 +1,108 @@
+"""Speed of the chapter 2 trainer, as ratios against the dense step measured in the same run.
+
+Targets (issue 3): one 1000-epoch training of 3 -> 15 -> 201 on 350 samples under 1 s on
+one core; the default chapter 2 (8 activations x 3 axes x 5 seeds, both datasets) under
+5 minutes on the 2-core machine.
+
+Baseline: the dense reference step of Levenberg-Marquardt, the explicit Jacobian J
+(70,350 x 3,276 for 350 samples) and ``solve(J'J + mu I, J'e)``, which is what a
+straightforward trainlm does every epoch. Both are measured on one BLAS thread.
+
+Run: ``python benchmarks/bench_prediction.py [--dense-samples N] [--chapter]``.
+``--dense-samples`` measures the dense step on fewer samples (default: all 350; the dense
+step needs about 4 GB then). ``--chapter`` also executes chapter 2 with its defaults into a
+temporary folder (the record is untouched).
+"""
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from uavstudy.data import load_trajectories
+from uavstudy.prediction import dense_lm_step, dividerand, fitnet, jacobian, lm_step, prediction_problem, train_lm
+from uavstudy.prediction._blas import single_threaded_blas
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def best_of(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dense-samples", type=int, default=350)
+    ap.add_argument("--chapter", action="store_true")
+    args = ap.parse_args(argv)
+
+    swarm = load_trajectories(ROOT / "data" / "swarm_minjerk.npz")
+    x, t = prediction_problem(swarm, "x")
+    split = dividerand(500, rng=0)
+    net = fitnet(x, t, hidden=15, activation="tanh", train_index=split[0], rng=1)
+    tr = split[0]
+    print(f"network 3 -> 15 -> 201 ({net.n_parameters} parameters), tanh, {tr.size} training samples")
+
+    # One 1000-epoch training (no early stop), best of three.
+    def training():
+        _, rec = train_lm(net, x, t, split, epochs=1000, min_grad=0.0, max_fail=10**9)
+        assert rec.epochs == 1000
+        return rec
+
+    rec = training()
+    train_s = best_of(training, 3)
+    per_epoch = train_s / 1000
+    # One fast step alone (the normal equations at a point, one mu), best of 20.
+    step_s = best_of(lambda: lm_step(net, x[tr], t[tr], 1e-3), 20)
+
+    # The dense reference step on the same network, on one BLAS thread.
+    n_dense = min(args.dense_samples, tr.size)
+    xs, ts = x[tr[:n_dense]], t[tr[:n_dense]]
+    with single_threaded_blas():
+        start = time.perf_counter()
+        J = jacobian(net, xs)
+        built = time.perf_counter()
+        dense = dense_lm_step(net, xs, ts, 1e-3, J=J)
+        dense_s = time.perf_counter() - start
+    jac_s = built - start
+    fast = lm_step(net, xs, ts, 1e-3)
+    agree = np.linalg.norm(fast - dense) / np.linalg.norm(dense)
+    del J
+    scale = tr.size / n_dense  # the dense step's cost grows at least linearly with the samples
+    print(f"J: {201 * n_dense} x {net.n_parameters}" + ("" if n_dense == tr.size else
+          f" ({n_dense} samples; times scaled x{scale:.1f} to {tr.size}, a lower bound)"))
+    dense_epoch = dense_s * scale
+    # Trials per epoch: an accepted step divides mu by 10, each rejection multiplies it by 10.
+    trials = float(np.mean(np.round(np.log10(rec.mu[1:] / rec.mu[:-1])) + 2))
+    print()
+    print("                                            seconds    ratio")
+    print(f"dense step: J, J'J, solve (baseline)   {dense_epoch:12.4f}     1.00   (J alone {jac_s * scale:.2f} s)")
+    print(f"fast step: normal equations + solve    {step_s:12.6f}   {step_s / dense_epoch:.2e}")
+    print(f"fast training, per epoch               {per_epoch:12.6f}   {per_epoch / dense_epoch:.2e}   "
+          f"({trials:.2f} mu trials per epoch)")
+    print(f"fast training, 1000 epochs             {train_s:12.4f}   {train_s / dense_epoch:.2e}   "
+          f"target < 1 s: {'met' if train_s < 1 else 'MISSED'}")
+    print(f"fast vs dense step, relative difference {agree:.1e}")
+
+    if args.chapter:
+        from uavstudy.book import reproduce
+
+        with tempfile.TemporaryDirectory() as out:
+            started = time.perf_counter()
+            reproduce(params={"seeds": 5}, out=f"{out}/run", only=["02_activation_comparison"],
+                      log=lambda *_: None)
+            chapter = time.perf_counter() - started
+        print(f"chapter 2 with its defaults            {chapter:12.1f}   {chapter / train_s:.0f}x one training   "
+              f"target < 300 s: {'met' if chapter < 300 else 'MISSED'}")
+
+
+if __name__ == "__main__":
+    main()
