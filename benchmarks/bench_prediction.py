@@ -95,12 +95,15 @@ def main(argv=None):
     if args.chapter:
         from uavstudy.book import reproduce
 
+        # A custom run happens in a copy of the study, so the authors' dataset is given by its
+        # absolute path (the chapter skips that check where the file is absent).
+        authors = ROOT.parent / "shared" / "data" / "authors" / "Data_generate_30_12_24.mat"
         with tempfile.TemporaryDirectory() as out:
             started = time.perf_counter()
-            reproduce(params={"seeds": 5}, out=f"{out}/run", only=["02_activation_comparison"],
-                      log=lambda *_: None)
+            reproduce(params={"seeds": 5, "authors_path": str(authors)}, out=f"{out}/run",
+                      only=["02_activation_comparison"], log=lambda *_: None)
             chapter = time.perf_counter() - started
-        print(f"chapter 2 with its defaults            {chapter:12.1f}   {chapter / train_s:.0f}x one training   "
+        print(f"chapter 2 with its defaults{' (+ authors)' if authors.is_file() else ''}   {chapter:9.1f}   {chapter / train_s:.0f}x one training   "
               f"target < 300 s: {'met' if chapter < 300 else 'MISSED'}")
 
 

@@ -111,10 +111,10 @@ def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201, acti
         return np.delete(y, gap_at) if gap_at is not None else y
 
     pos = [ys(n_inputs), ys(hidden), ys(shown, top if shown < n_outputs else None)]
-    for (x0, y0), (x1, y1) in ((xs[0:2], pos[0:2]), (xs[1:3], pos[1:3])):
-        for a in y0:
-            for b in y1:
-                ax.plot([x0, x1], [a, b], color="0.8", lw=0.4, zorder=1)
+    for k in range(2):  # every connection, input -> hidden -> output
+        for a in pos[k]:
+            for b in pos[k + 1]:
+                ax.plot([xs[k], xs[k + 1]], [a, b], color="0.8", lw=0.4, zorder=1)
     colours = ("C2", "C0", "C3")
     for x, y, c in zip(xs, pos, colours):
         ax.scatter(np.full(len(y), x), y, s=120, color=c, edgecolor="k", linewidth=0.6, zorder=3)
