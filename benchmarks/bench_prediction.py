@@ -25,6 +25,7 @@ import numpy as np
 from uavstudy.data import load_trajectories
 from uavstudy.prediction import dense_lm_step, dividerand, fitnet, jacobian, lm_step, prediction_problem, train_lm
 from uavstudy.prediction._blas import single_threaded_blas
+from uavstudy.prediction.levenberg_marquardt import _Normal, _Problem
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -60,8 +61,13 @@ def main(argv=None):
     rec = training()
     train_s = best_of(training, 3)
     per_epoch = train_s / 1000
-    # One fast step alone (the normal equations at a point, one mu), best of 20.
-    step_s = best_of(lambda: lm_step(net, x[tr], t[tr], 1e-3), 20)
+    # One fast step alone: the normal equations at a point and one solve, best of 50.
+    prob = _Problem(net, x, t, split, "original")
+    theta = net.parameters()
+    X_tr, T_tr, _ = prob.block["train"]
+    with single_threaded_blas():
+        fw = prob.forward(theta, X_tr, T_tr)
+        step_s = best_of(lambda: _Normal(prob, theta, fw).solve(1e-3), 50)
 
     # The dense reference step on the same network, on one BLAS thread.
     n_dense = min(args.dense_samples, tr.size)

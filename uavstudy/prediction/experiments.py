@@ -13,7 +13,6 @@ epochs run, the stop reason and the seconds the training took.
 """
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import dataclass
 
@@ -255,14 +254,6 @@ def run_grid(trajectories, *, axes=AXES, activations=ACTIVATIONS, seeds=range(5)
                         (c.map({s: i for i, s in enumerate(SPLITS)}) if c.name == "split" else c),
                         kind="stable")
     return df.reset_index(drop=True)
-
-
-def default_workers() -> int:
-    """Processes :func:`run_grid` can use here: the cores this process may run on."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not Linux
-        return max(1, os.cpu_count() or 1)
 
 
 # --- summaries ----------------------------------------------------------------------------------

@@ -20,7 +20,8 @@ convention used here). What this module follows of MATLAB ``trainlm``:
   1e-20) and end the epoch; otherwise multiply mu by ``mu_inc`` and solve
   again, while ``mu <= mu_max``. A step with non-finite entries is rejected.
   (MATLAB also rejects a step when its backslash warns of a singular matrix;
-  here only the decrease and finiteness tests are applied.)
+  here the linear system is solved by Cholesky, by LU where that fails, and
+  only the decrease and finiteness tests are applied.)
 * **The gradient** compared with ``min_grad`` is that of the training MSE,
   ``2 * sqrt(je' * je) / N`` with ``je = J'e`` and ``N`` the number of
   training target elements (MATLAB's ``perfs_jejj`` for ``mse``).
@@ -43,7 +44,16 @@ One eigendecomposition ``G = V diag(lambda) V'`` inverts every block
 Schur complement onto the hidden-layer parameters (a 60 x 60 system for
 3 -> 15 -> 201), and they are recovered by back-substitution. Every product
 that would involve ``J`` is assembled from matrices of the size of the
-layers. :func:`dense_lm_step` is the dense reference the tests compare with.
+layers (``Z Z'`` of the hidden-layer derivatives from products of pairs of
+rows, never forming ``Z``). :func:`dense_lm_step` is the dense reference the
+tests compare with.
+
+A trial step whose squared error on the first quarter of the training
+samples already reaches the current error is rejected without computing the
+rest: the terms are non-negative, so the decision is the one the full sum
+would give. Training runs with BLAS on one thread (the matrices are small)
+and with floating-point warnings silenced (an overflowing trial step is
+rejected anyway).
 """
 from __future__ import annotations
 
@@ -283,6 +293,9 @@ class _Normal:
         W2 = W2b[:, :-1]
         H, L, q = prob.hidden, prob.pieces * (prob.n_in + 1), X1.shape[1]
         s, s2 = prob.s, prob.s2
+        # J'e first, while the errors are in cache.
+        self.g2 = s[:, None] * (e @ Ht.T)                     # J'e, output block
+        R = (s[:, None] * W2).T @ e
         # With Z[(r, a), q] = dadn[r, q] X1[a, q], the derivative of hidden unit
         # unit(r)'s output with respect to W1b[r, a], never formed:
         lam, V, info = _syevd(Ht @ Ht.T)                      # G = H~ H~'
@@ -299,8 +312,6 @@ class _Normal:
         C = (dadn @ XH.T).reshape(H * L, -1)
         Ct = C @ V
         M = W2.T @ (s2[:, None] * W2)
-        self.g2 = s[:, None] * (e @ Ht.T)                     # J'e, output block
-        R = (s[:, None] * W2).T @ e
         R_rows = R[prob.unit_of_row] * dadn                   # (hidden * pieces, samples)
         self.g1 = (R_rows @ X1.T).ravel()                     # J'e, hidden block
         self.A0 = ZZ * M[prob.unit_ix]
@@ -312,7 +323,6 @@ class _Normal:
         self.pair_of = prob.pair_of
         self.s2, self.s4 = s2, s2 * s2
         self.H, self.L = H, L
-        self.unit = prob.unit
         self.je_norm = float(np.sqrt(self.g1 @ self.g1 + np.vdot(self.g2, self.g2)))
 
     def solve(self, mu: float) -> np.ndarray:
