@@ -8,6 +8,9 @@ parts:
   - caption: Foundations
     chapters:
       - file: notebooks/01_data_generation
+  - caption: Trajectory prediction
+    chapters:
+      - file: notebooks/02_activation_comparison
   - caption: Collision handling
     chapters:
       - file: notebooks/04_icdab_safe_radius
