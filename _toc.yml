@@ -16,4 +16,5 @@ parts:
       - file: notebooks/04_icdab_safe_radius
   - caption: Other
     chapters:
+      - file: notebooks/05_reproduction_summary
       - file: book/references

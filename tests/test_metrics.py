@@ -60,3 +60,21 @@ def test_bad_input():
         regression_metrics([1.0, np.nan], [1.0, 2.0])
     with pytest.raises(InputError, match="empty"):
         regression_metrics([], [])
+
+
+def test_smape_upper_bound_holds_and_is_tight_for_equal_terms():
+    from uavstudy.prediction.metrics import smape_upper_bound
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        y = rng.uniform(1, 300, size=50) * rng.choice([-1, 1], size=50)
+        p = y + rng.normal(scale=rng.uniform(1e-6, 5), size=50)
+        m = regression_metrics(y, p)
+        assert m["smape"] <= smape_upper_bound(m["mse"], y) * (1 + 1e-12)
+    # with equal relative errors it is within its factor 2 (|y| + |y_hat| ~ 2 |y|) of SMAPE
+    y = np.full(10, 50.0)
+    p = y * (1 + 1e-9)
+    m = regression_metrics(y, p)
+    assert smape_upper_bound(m["mse"], y) == pytest.approx(2 * m["smape"], rel=1e-6)
+    with pytest.raises(InputError, match="non-zero"):
+        smape_upper_bound(1.0, [0.0, 0.0])

@@ -20,7 +20,7 @@ import numpy as np
 
 from .._checks import InputError, finite_array
 
-__all__ = ["METRICS", "regression_metrics"]
+__all__ = ["METRICS", "regression_metrics", "smape_upper_bound"]
 
 #: The metric names, in the paper's order (Table 4).
 METRICS = ("mse", "rmse", "mae", "mape", "smape")
@@ -73,3 +73,43 @@ def regression_metrics(targets, predictions) -> dict:
         "mape_left_out": int(np.count_nonzero(~ape_ok)),
         "smape_left_out": int(np.count_nonzero(~sape_ok)),
     }
+
+
+def smape_upper_bound(mse, targets) -> float:
+    """The largest SMAPE (%) that an MSE allows on these targets.
+
+    Each SMAPE term is at most ``2 |e| / |y|`` (the denominator ``|y| + |y_hat|``
+    is at least ``|y|``), and by the Cauchy-Schwarz inequality their mean is at
+    most ``2 sqrt(MSE) sqrt(mean(1 / y^2))``; terms with ``y = 0`` are left out,
+    as :func:`regression_metrics` leaves them out. Used to check that a reported
+    pair (MSE, SMAPE) can hold together (paper, Tables 5-7).
+
+    Parameters
+    ----------
+    mse : float or array_like
+        Mean squared error(s), m^2 (>= 0).
+    targets : array_like
+        The target values the errors are measured on, metres.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The bound, in per cent, one per MSE.
+
+    Examples
+    --------
+    >>> y = np.array([10.0, 20.0, 40.0])
+    >>> p = y + np.array([0.1, -0.2, 0.1])
+    >>> m = regression_metrics(y, p)
+    >>> bool(m["smape"] <= smape_upper_bound(m["mse"], y))
+    True
+    """
+    y = finite_array(targets, "targets").ravel()
+    y = y[y != 0]
+    if y.size == 0:
+        raise InputError("targets must hold at least one non-zero value")
+    m = np.asarray(mse, dtype=float)
+    if np.any(~np.isfinite(m)) or np.any(m < 0):
+        raise InputError("mse must be finite and >= 0")
+    bound = 200.0 * np.sqrt(m) * np.sqrt(np.mean(1.0 / y ** 2))
+    return float(bound) if bound.ndim == 0 else bound
