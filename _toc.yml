@@ -11,6 +11,7 @@ parts:
   - caption: Trajectory prediction
     chapters:
       - file: notebooks/02_activation_comparison
+      - file: notebooks/03_adaptoswelligauss_ablations
   - caption: Collision handling
     chapters:
       - file: notebooks/04_icdab_safe_radius
