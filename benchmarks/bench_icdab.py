@@ -68,12 +68,12 @@ def main():
     print(f"  cost grows as n^{slope:.2f} (events grow as n^2 at fixed areas)   "
           f"10,000 UAVs target < 10 s: {verdict(secs[-1] < 10)}")
 
-    full = best_of(lambda: run_icdab(swarm, 0.5, 0.5, ground="absent"), 3)
-    full_present = best_of(lambda: run_icdab(swarm, 0.5, 0.5), 3)
+    full = best_of(lambda: run_icdab(swarm, 0.5, 0.5), 3)
+    full_present = best_of(lambda: run_icdab(swarm, 0.5, 0.5, ground="present"), 3)
     print("\nfull modified ICDAB, 500 UAVs            seconds   ratio to brute detection")
-    print(f"  detect, avoid, batch, verify (absent)  {full:7.3f}   {full / brute:.2f}   "
+    print(f"  detect, avoid, batch, verify (default){full:7.3f}   {full / brute:.2f}   "
           f"target < 2 s: {verdict(full < 2)}")
-    print(f"  the same, ground present (default)     {full_present:7.3f}   "
+    print(f"  the same, ground present              {full_present:7.3f}   "
           f"{full_present / brute:.2f}   target < 2 s: {verdict(full_present < 2)}")
 
     if "--chapter" in sys.argv:
