@@ -71,7 +71,7 @@ def main():
     full = best_of(lambda: run_icdab(swarm, 0.5, 0.5), 3)
     full_present = best_of(lambda: run_icdab(swarm, 0.5, 0.5, ground="present"), 3)
     print("\nfull modified ICDAB, 500 UAVs            seconds   ratio to brute detection")
-    print(f"  detect, avoid, batch, verify (default){full:7.3f}   {full / brute:.2f}   "
+    print(f"  detect, avoid, batch, verify (default) {full:6.3f}   {full / brute:.2f}   "
           f"target < 2 s: {verdict(full < 2)}")
     print(f"  the same, ground present              {full_present:7.3f}   "
           f"{full_present / brute:.2f}   target < 2 s: {verdict(full_present < 2)}")
