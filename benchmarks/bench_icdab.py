@@ -19,17 +19,11 @@ import time
 
 import numpy as np
 
+from _timing import best_of
 from uavstudy.data import generate_swarm
 from uavstudy.icdab import detect_collisions, run_icdab
 
 
-def best_of(fn, repeat=5):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def verdict(ok: bool) -> str:

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from _timing import best_of
 from uavstudy.data import load_trajectories
 from uavstudy.prediction import dense_lm_step, dividerand, fitnet, jacobian, lm_step, prediction_problem, train_lm
 from uavstudy.prediction._blas import single_threaded_blas
@@ -30,13 +31,6 @@ from uavstudy.prediction.levenberg_marquardt import _Normal, _Problem
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def best_of(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def main(argv=None):

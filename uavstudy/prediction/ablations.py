@@ -37,7 +37,7 @@ import pandas as pd
 from .._checks import InputError, choice, finite_array, positive, positive_int, real
 from .activations import (ADAPTOSWELLIGAUSS_VARIANTS, Activation, AdaptoSwelliGauss, _sigmoid,
                           activation_names, get_activation)
-from .experiments import AXES, RESULT_COLUMNS, SPLITS, TrainedRun, _seeds
+from .experiments import AXES, RESULT_COLUMNS, SPLITS, TrainedRun, aggregate_over_seeds, seed_streams
 from .levenberg_marquardt import train_lm
 from .metrics import METRICS, regression_metrics
 from .network import INPUT_MODES, dividerand, fitnet, prediction_problem
@@ -420,7 +420,7 @@ def _problem(trajectories, axis, inputs, seed, noise, reference, ratios):
     ref = _reference_targets(trajectories, reference, axis, inputs)
     ref = clean if ref is None else ref
     t = clean + noise * _noise_rng(seed).standard_normal(clean.shape) if noise > 0 else clean
-    split_rng, init_rng = _seeds(seed)
+    split_rng, init_rng = seed_streams(seed)
     split = dividerand(x.shape[0], ratios, split_rng)
     return axis, noise, x, t, ref, split, init_rng
 
@@ -691,15 +691,7 @@ def ablation_summary(results: pd.DataFrame, by=("activation",), split: str = "te
     sub = results[results["split"] == split]
     if sub.empty:
         raise InputError(f"no results for split {split!r}")
-    g = sub.groupby(by, sort=False)
-    out = pd.DataFrame(index=g.size().index)
-    for m in METRICS:
-        out[f"{m}_median"] = g[m].median()
-        out[f"{m}_min"] = g[m].min()
-        out[f"{m}_max"] = g[m].max()
-    out["seeds"] = g["seed"].nunique()
-    out["epochs_median"] = g["epochs"].median()
-    return out
+    return aggregate_over_seeds(sub, by)
 
 
 def noise_table(results: pd.DataFrame, metric: str = "mse", split: str = CLEAN_TEST) -> pd.DataFrame:

@@ -46,7 +46,11 @@ RESULT_COLUMNS = ("dataset", "axis", "activation", "seed", "split", *METRICS, "n
                   "mape_left_out", "smape_left_out", "epochs", "best_epoch", "stop_reason", "seconds")
 
 
-def _seeds(seed):
+def seed_streams(seed):
+    """The two generators a seed gives: (division, initial weights), independent streams.
+
+    Every (axis, activation) of one seed sees the same division of the UAVs.
+    """
     seed = positive_int(seed, "seed", minimum=0)
     split_seq, init_seq = np.random.SeedSequence(seed).spawn(2)
     return np.random.default_rng(split_seq), np.random.default_rng(init_seq)
@@ -123,7 +127,7 @@ def train_axis(trajectories, axis: str, activation: str = "tanh", *, seed: int =
     """
     activation = choice(activation, "activation", activation_names())
     x, t = prediction_problem(trajectories, axis, inputs)
-    split_rng, init_rng = _seeds(seed)
+    split_rng, init_rng = seed_streams(seed)
     split = dividerand(x.shape[0], ratios, split_rng)
     net = fitnet(x, t, hidden=hidden, activation=activation, train_index=split[0], rng=init_rng,
                  fit_scaling=fit_scaling)
@@ -147,7 +151,7 @@ def linear_baseline(trajectories, axis: str, *, seed: int = 0, inputs: str = "ax
         Tidy rows (activation ``'linear'``), one per split.
     """
     x, t = prediction_problem(trajectories, axis, inputs)
-    split_rng, _ = _seeds(seed)
+    split_rng, _ = seed_streams(seed)
     split = dividerand(x.shape[0], ratios, split_rng)
     start = time.perf_counter()
     design = np.column_stack([x, np.ones(x.shape[0])])
@@ -284,18 +288,28 @@ def summary_table(results: pd.DataFrame, axis: str, split: str = "test", paper: 
         raise InputError(f"no results for axis {axis!r} and split {split!r}")
     if sub["dataset"].nunique() > 1:
         raise InputError("results hold several datasets; select one first")
-    g = sub.groupby("activation", sort=False)
-    out = pd.DataFrame(index=pd.Index(sub["activation"].unique(), name="activation"))
+    out = aggregate_over_seeds(sub, ["activation"])
+    if paper:
+        from ..paper import activation_table
+
+        out = out.join(activation_table(axis), how="left")
+    return out
+
+
+def aggregate_over_seeds(rows: pd.DataFrame, by) -> pd.DataFrame:
+    """Median, min and max of every metric over the seeds, per group of ``by`` columns.
+
+    Groups keep the order of their first appearance. Columns: ``<metric>_median``,
+    ``<metric>_min``, ``<metric>_max`` per metric, ``seeds``, ``epochs_median``.
+    """
+    g = rows.groupby(list(by), sort=False)
+    out = pd.DataFrame(index=g.size().index)
     for m in METRICS:
         out[f"{m}_median"] = g[m].median()
         out[f"{m}_min"] = g[m].min()
         out[f"{m}_max"] = g[m].max()
     out["seeds"] = g["seed"].nunique()
     out["epochs_median"] = g["epochs"].median()
-    if paper:
-        from ..paper import activation_table
-
-        out = out.join(activation_table(axis), how="left")
     return out
 
 
