@@ -385,13 +385,7 @@ _HALF_NEIGHBOURS = ((1, -1), (1, 0), (1, 1), (0, 1))
 
 
 def _grid_block(pos, thr, act):
-    n, s, _ = pos.shape
-    smp = np.tile(np.arange(s, dtype=np.int64), n)
-    uav = np.repeat(np.arange(n, dtype=np.int64), s)
-    xyz = pos.reshape(-1, 3)
-    if act is not None:
-        keep = act.reshape(-1)
-        smp, uav, xyz = smp[keep], uav[keep], xyz[keep]
+    uav, smp, xyz = _points(pos, act)
     if uav.size < 2:
         return np.zeros((0, 3), dtype=np.int64)
     cell = thr * (1.0 + 1e-9)  # a hair wider than the threshold: rounding never skips a cell
