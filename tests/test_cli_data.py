@@ -26,7 +26,7 @@ def test_generate_json_and_file(tmp_path, capsys):
     code, stdout, err = run(["generate", "--n-uavs", "6", "--seed", "5", "--out", str(out), "--json"], capsys)
     assert code == 0 and err == ""
     record = json.loads(stdout)
-    assert record == {"n_uavs": 6, "n_samples": 201, "generator": "minjerk", "seed": 5,
+    assert record == {"schema_version": 1, "n_uavs": 6, "n_samples": 201, "generator": "minjerk", "seed": 5,
                       "path": str(out), "sha256": sha256(out)}
     assert load_trajectories(out).equals(generate_swarm(6, seed=5))
 

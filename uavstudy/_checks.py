@@ -113,3 +113,66 @@ def writable_dir(path, name: str = "output folder") -> Path:
     if not os.access(p, os.W_OK):
         raise InputError(f"{name} {str(p)!r} is not writable")
     return p
+
+
+def seed_list(value, name: str = "seeds") -> list:
+    """Seeds as a list of distinct non-negative ints, from a range, a sequence or text.
+
+    Text is ``START:STOP`` (STOP excluded, as ``range``), a comma-separated
+    list such as ``3,7``, or one integer. An empty, reversed or negative range
+    is refused with one line.
+
+    Examples
+    --------
+    >>> seed_list("0:5"), seed_list("3,7"), seed_list(range(2)), seed_list(4)
+    ([0, 1, 2, 3, 4], [3, 7], [0, 1], [4])
+    """
+    form = "START:STOP (e.g. 0:5), a list (e.g. 3,7) or one integer >= 0"
+    if isinstance(value, str):
+        text = value.strip()
+        head, colon, tail = text.partition(":")
+        try:
+            parts = [int(head), int(tail)] if colon else [int(p) for p in text.split(",") if p.strip()]
+        except ValueError:
+            raise InputError(f"{name} must be {form}, got {value!r}") from None
+        if colon:
+            if parts[0] < 0 or parts[1] <= parts[0]:
+                raise InputError(f"{name} {value!r} is an empty, reversed or negative range; "
+                                 f"give START:STOP with STOP > START >= 0")
+            parts = list(range(parts[0], parts[1]))
+        items = parts
+    elif isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        items = [value]
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            raise InputError(f"{name} must be {form}, got {value!r}") from None
+    if not items:
+        raise InputError(f"{name} must not be empty; give {form}")
+    out = [positive_int(s, f"each of {name}", minimum=0) for s in items]
+    if len(set(out)) != len(out):
+        raise InputError(f"{name} must not repeat a seed, got {value!r}")
+    return out
+
+
+def as_rng(rng, name: str = "rng") -> np.random.Generator:
+    """A ``numpy.random.Generator`` from an int seed (>= 0), a Generator or None.
+
+    The same convention as scipy's ``rng`` arguments: an int or a
+    ``SeedSequence`` seeds a new ``default_rng``; a Generator is used as it is;
+    None draws fresh entropy (not reproducible).
+
+    Examples
+    --------
+    >>> int(as_rng(7).integers(100)) == int(as_rng(7).integers(100))
+    True
+    """
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if rng is None or isinstance(rng, np.random.SeedSequence):
+        return np.random.default_rng(rng)
+    if isinstance(rng, numbers.Integral) and not isinstance(rng, bool):
+        return np.random.default_rng(positive_int(rng, name, minimum=0))
+    raise InputError(f"{name} must be an int >= 0, a numpy.random.Generator or None, "
+                     f"got {type(rng).__name__}")

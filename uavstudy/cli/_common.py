@@ -1,31 +1,77 @@
-"""Small helpers shared by the command groups."""
+"""Small helpers shared by the command groups: one dialect for every command.
+
+The dialect: ``--data PATH`` is a command's input; ``--out FILE`` a file it
+writes; ``--out-dir DIR`` a folder it writes into; ``--seeds`` a range
+(``0:5``) or a list (``3,7``); ``--json`` one object on standard output with a
+``schema_version``. Older spellings stay as aliases that print one
+deprecation line (:func:`add_alias`).
+"""
 from __future__ import annotations
 
 import argparse
 import json
 import sys
 
-import numpy as np
+#: Version of the JSON records the commands print (``--json``).
+JSON_SCHEMA_VERSION = 1
 
 
 def emit_json(obj) -> None:
-    """Print ``obj`` as one JSON object on standard output."""
+    """Print ``obj`` as one JSON object on standard output, ``schema_version`` first."""
     def default(o):
+        import numpy as np
+
         if isinstance(o, np.integer):
             return int(o)
         if isinstance(o, np.floating):
             return float(o)
+        if isinstance(o, np.bool_):
+            return bool(o)
         if isinstance(o, np.ndarray):
             return o.tolist()
         raise TypeError(f"cannot serialise {type(o).__name__}")
 
+    if isinstance(obj, dict) and "schema_version" not in obj:
+        obj = {"schema_version": JSON_SCHEMA_VERSION, **obj}
     json.dump(obj, sys.stdout, default=default, sort_keys=False)
     sys.stdout.write("\n")
+    sys.stdout.flush()
 
 
 def add_json_flag(parser: argparse.ArgumentParser) -> None:
     """Add the common ``--json`` flag."""
-    parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object instead of text (no progress bar)")
+
+
+def show_progress(args) -> bool:
+    """A progress bar only on a terminal, never with ``--json`` or ``--no-progress``."""
+    if getattr(args, "json", False) or getattr(args, "progress", True) is False:
+        return False
+    return sys.stderr.isatty()
+
+
+def deprecation(old: str, new: str) -> None:
+    """Print the one deprecation line of an old spelling."""
+    print(f"uavstudy: {old} is deprecated; use {new}", file=sys.stderr)
+
+
+class _Alias(argparse.Action):
+    """Stores like the new flag, and says once that the old spelling is deprecated."""
+
+    def __init__(self, option_strings, dest, new_flag: str = "", **kwargs):
+        self.new_flag = new_flag
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        deprecation(option_string, self.new_flag)
+        setattr(namespace, self.dest, values)
+
+
+def add_alias(parser: argparse.ArgumentParser, old: str, new: str, dest: str, **kwargs) -> None:
+    """Accept ``old`` as a deprecated spelling of ``new`` (same ``dest``), hidden from --help."""
+    parser.add_argument(old, dest=dest, action=_Alias, new_flag=new, default=argparse.SUPPRESS,
+                        help=argparse.SUPPRESS, **kwargs)
 
 
 def int_arg(text: str) -> int:
@@ -42,3 +88,13 @@ def float_arg(text: str) -> float:
         return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def seeds_arg(text: str) -> list:
+    """argparse type: seeds as ``START:STOP`` or ``3,7`` (see :func:`uavstudy._checks.seed_list`)."""
+    from .._checks import InputError, seed_list
+
+    try:
+        return seed_list(text, "--seeds")
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
