@@ -6,8 +6,8 @@ from uavstudy import InputError
 from uavstudy.data import generate_swarm, load_trajectories
 from uavstudy.icdab.avoidance import path_lengths
 from uavstudy.icdab.detection import detect_collisions
-from uavstudy.icdab.pipeline import (as_trajectories, batching_bounds, cascade_example,
-                                     cascade_manipulations, run_icdab, sweep_safe_distance)
+from uavstudy.icdab.pipeline import (batching_bounds, cascade_example, cascade_manipulations,
+                                     run_icdab, sweep_safe_distance)
 
 
 @pytest.fixture(scope="module")
@@ -74,14 +74,6 @@ def test_sweep(swarm):
     assert row["batches"] == one.batches.n_batches and row["largest_batch"] == one.batches.largest
     assert row["delta"] == one.schedule.delta
     assert table.equals(sweep_safe_distance(swarm, [0.5, 2.3], ground="absent"))
-
-
-def test_as_trajectories_from_array_and_path(tmp_path, swarm):
-    a = as_trajectories(swarm.positions)
-    assert a.n_uavs == 70 and a.times.tolist() == list(range(201))
-    path = tmp_path / "s.npz"
-    swarm.save(path)
-    assert as_trajectories(path).equals(load_trajectories(path))
 
 
 @pytest.mark.parametrize("kwargs, match", [

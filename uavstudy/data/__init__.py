@@ -1,4 +1,8 @@
 """Chapter 1: the swarm's trajectories (SPEC section 1)."""
+from .convert import AssumptionWarning
+from .convert import as_positions
+from .convert import as_trajectories
+from .convert import has_waypoints
 from .minjerk import minimum_jerk_basis
 from .minjerk import minimum_jerk_pp_coefs
 from .minjerk import minimum_jerk_trajectory
@@ -10,10 +14,14 @@ from .trajectory_set import TrajectorySet
 from .trajectory_set import load_trajectories
 
 __all__ = [
+    "AssumptionWarning",
     "FORMATS",
     "GENERATORS",
     "TrajectorySet",
+    "as_positions",
+    "as_trajectories",
     "generate_swarm",
+    "has_waypoints",
     "load_trajectories",
     "minimum_jerk_basis",
     "minimum_jerk_pp_coefs",

@@ -19,7 +19,6 @@ from .detection import CollisionReport
 from .detection import detect_collisions
 from .detection import distance_threshold
 from .pipeline import ICDABResult
-from .pipeline import as_trajectories
 from .pipeline import batching_bounds
 from .pipeline import cascade_example
 from .pipeline import cascade_manipulations
@@ -38,7 +37,6 @@ __all__ = [
     "ICDABResult",
     "ScheduleResult",
     "apply_padding",
-    "as_trajectories",
     "avoid_collisions",
     "baseline_batches",
     "batching_bounds",

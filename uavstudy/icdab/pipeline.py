@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive, positive_int
-from ..data import TrajectorySet, load_trajectories
+from ..data import TrajectorySet, as_trajectories
 from .avoidance import (ALIGNMENTS, DEFAULT_BUDGET, DIRECTIONS, MODES, AvoidanceResult,
                         avoid_collisions, path_lengths)
 from .batching import (Batches, baseline_batches, clique_bound, conflict_graph, dsatur_batches,
@@ -22,29 +22,12 @@ from .schedule import GROUND_RULES, ScheduleResult, smallest_safe_delay
 
 __all__ = [
     "ICDABResult",
-    "as_trajectories",
     "batching_bounds",
     "cascade_example",
     "cascade_manipulations",
     "run_icdab",
     "sweep_safe_distance",
 ]
-
-
-def as_trajectories(data) -> TrajectorySet:
-    """A TrajectorySet from a set, a file path (.npz, .csv, the authors' .mat) or an array.
-
-    An array of shape (n_uavs, n_samples, 3) gets sample times 0, 1, 2, ... s.
-    """
-    if isinstance(data, TrajectorySet):
-        return data
-    if isinstance(data, (str, Path)):
-        return load_trajectories(data)
-    pos = finite_array(data, "positions", shape=(None, None, 3))
-    n, s, _ = pos.shape
-    times = np.arange(s, dtype=float)
-    idx = np.array([0, s // 2, s - 1])
-    return TrajectorySet(pos, times, pos[:, idx], times[idx], {"generator": "array"})
 
 
 @dataclass(frozen=True, eq=False)
