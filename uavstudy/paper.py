@@ -7,7 +7,10 @@ the study's own measurements.
 """
 from __future__ import annotations
 
-import pandas as pd
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # pandas is imported by the two table functions only
+    import pandas as pd
 
 __all__ = [
     "ACTIVATION_TABLES",
@@ -53,7 +56,10 @@ ACTIVATION_TABLES = {
     },
 }
 
-# Section 4.1: "the values of hyperparameters beta, alpha, scale and shift".
+# Section 4.1: "the values of hyperparameters beta, alpha, scale and shift that work best for
+# us ... are given by 0.5, 0.14, 0.5, and 0.25". The one place these defaults are written: the
+# activations (AdaptoSwelliGauss, its parts, its continuous variant, and swish's beta) take
+# them from here.
 ACTIVATION_HYPERPARAMETERS = {"beta": 0.5, "alpha": 0.14, "scale": 0.5, "shift": 0.25}
 
 # Section 4.2 and Table 8 (R = 0.5, safe distance 0.5, limit 10).
@@ -98,7 +104,14 @@ def activation_table(axis: str) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Index ``activation``; columns ``paper_mse`` (m^2) and ``paper_smape`` (%).
+
+    Examples
+    --------
+    >>> float(activation_table("x").loc["tanh", "paper_mse"])
+    1.406e-07
     """
+    import pandas as pd
+
     from ._checks import choice
 
     rows = ACTIVATION_TABLES[choice(axis, "axis", ("x", "y", "z"))]
@@ -109,6 +122,9 @@ def activation_table(axis: str) -> pd.DataFrame:
 
 def safe_distance_table() -> pd.DataFrame:
     """The paper's Table 9 as a DataFrame indexed by ``safe_distance``."""
+    import pandas as pd
+
     df = pd.DataFrame(SAFE_DISTANCE_TABLE,
-                      columns=["safe_distance", "paper_collisions", "paper_batches", "paper_largest_batch"])
+                      columns=["safe_distance", "paper_collisions", "paper_batches",
+                               "paper_largest_batch"])
     return df.set_index("safe_distance")
