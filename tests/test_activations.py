@@ -1,13 +1,23 @@
-"""Activations: values from their definitions, derivatives against finite differences."""
+"""Activations: values from their definitions, derivatives against finite differences, the
+parts of AdaptoSwelliGauss, and the registry a new activation enters by."""
+import inspect
+
 import numpy as np
 import pytest
 
 from uavstudy import InputError
-from uavstudy.prediction.activations import (ACTIVATIONS, ADAPTOSWELLIGAUSS_VARIANTS, AdaptoSwelliGauss,
-                                             Maxout, activation_names, get_activation)
+from uavstudy.paper import ACTIVATION_HYPERPARAMETERS
+from uavstudy.prediction.activations import (ACTIVATIONS, ADAPTOSWELLIGAUSS_VARIANTS,
+                                             PAPER_ACTIVATIONS, AdaptoSwelliGauss,
+                                             ContinuousAdaptoSwelliGauss, ElliottGauss, Maxout,
+                                             Swish, activation_names, get_activation)
 
-ELEMENTWISE = [n for n in activation_names() if n != "maxout" and get_activation(n).elementwise]
-WHOLE_MATRIX = [n for n in activation_names() if not get_activation(n).elementwise]
+BUILT_IN = ("sigmoid", "tanh", "relu", "leaky_relu", "swish", "maxout", "elliott",
+            "adaptoswelligauss", "adaptoswelligauss_median", "adaptoswelligauss_beta014",
+            "adaptoswelligauss_index", "adaptoswelligauss_as_coded", "elliott_gauss",
+            "adaptoswelligauss_continuous")
+ELEMENTWISE = [n for n in BUILT_IN if n != "maxout" and get_activation(n).elementwise]
+WHOLE_MATRIX = [n for n in BUILT_IN if not get_activation(n).elementwise]
 
 
 def _away_from_kinks(x, name, act):
@@ -20,10 +30,13 @@ def _away_from_kinks(x, name, act):
     return x[keep]
 
 
-def test_registry_lists_the_paper_eight_in_order():
-    assert ACTIVATIONS == ("sigmoid", "tanh", "relu", "leaky_relu", "swish", "maxout", "elliott",
-                           "adaptoswelligauss")
-    assert set(activation_names()) == set(ACTIVATIONS) | set(ADAPTOSWELLIGAUSS_VARIANTS)
+def test_registry_lists_the_paper_eight_first_then_the_variants_and_parts():
+    assert PAPER_ACTIVATIONS == ("sigmoid", "tanh", "relu", "leaky_relu", "swish", "maxout",
+                                 "elliott", "adaptoswelligauss")
+    assert ACTIVATIONS is PAPER_ACTIVATIONS  # the old name, kept for old scripts
+    # names registered by other tests may follow the built-in ones
+    assert activation_names()[:len(BUILT_IN)] == BUILT_IN
+    assert set(ADAPTOSWELLIGAUSS_VARIANTS) <= set(activation_names())
 
 
 @pytest.mark.parametrize("name", ["sig", "Tanh", "", "gelu"])
@@ -47,6 +60,24 @@ def test_paper_defaults():
     assert get_activation("maxout").k == 2
     f = get_activation("adaptoswelligauss")
     assert (f.alpha, f.beta, f.scale, f.shift) == (0.14, 0.5, 0.5, 0.25)
+    # written once, in paper.py: every class takes its defaults from there
+    assert ACTIVATION_HYPERPARAMETERS == {"beta": 0.5, "alpha": 0.14, "scale": 0.5, "shift": 0.25}
+    for cls in (AdaptoSwelliGauss, ContinuousAdaptoSwelliGauss, ElliottGauss, Swish):
+        defaults = inspect.signature(cls).parameters
+        for k, v in ACTIVATION_HYPERPARAMETERS.items():
+            if k in defaults:  # the very object of paper.py, not a second literal
+                assert defaults[k].default is v, (cls.__name__, k)
+
+
+def test_config_identifies_each_instance():
+    assert get_activation("tanh").config() == {"name": "tanh"}
+    assert get_activation("swish", beta=2.0).config() == {"name": "swish", "beta": 2.0}
+    cfg = get_activation("adaptoswelligauss_as_coded").config()
+    assert cfg == {"name": "adaptoswelligauss", "alpha": 0.14, "beta": 0.14, "scale": 0.5,
+                   "shift": 0.25, "threshold": "median", "evaluate_at": "index"}
+    assert get_activation("swish", beta=2.0) == get_activation("swish", beta=2.0)
+    assert get_activation("swish", beta=2.0) != get_activation("swish")
+    assert len({get_activation("swish"), get_activation("swish"), get_activation("tanh")}) == 2
 
 
 def test_values_follow_the_definitions(rng):
@@ -171,3 +202,96 @@ def test_active_ranges_follow_matlab():
     assert get_activation("sigmoid").active_range == (-4.0, 4.0)  # logsig
     assert get_activation("tanh").active_range == (-2.0, 2.0)  # tansig
     assert not np.isfinite(get_activation("relu").active_range[1])  # poslin: rands
+
+
+# --- the parts of AdaptoSwelliGauss (chapter 3) -----------------------------------------------
+def _swish(x, beta=0.5):
+    return x / (1.0 + np.exp(-beta * x))
+
+
+def _eg(x, scale=0.5, shift=0.25):
+    return x / (1.0 + np.abs(x)) * scale * np.exp(-((x - shift) ** 2) / 2.0)
+
+
+SETTINGS = [dict(), dict(alpha=0.0), dict(alpha=-0.7, beta=1.3),
+            dict(alpha=0.9, scale=2.0, shift=-0.4), dict(alpha=1e-3, scale=0.2, shift=1.0)]
+
+
+def test_elliott_gauss_is_the_upper_branch_everywhere(rng):
+    x = rng.uniform(-6, 6, 400)
+    np.testing.assert_allclose(ElliottGauss()(x), _eg(x), rtol=1e-14, atol=1e-300)
+    np.testing.assert_allclose(ElliottGauss(scale=2.0, shift=-1.0)(x), _eg(x, 2.0, -1.0),
+                               rtol=1e-14, atol=1e-300)
+    above = x[x > 0.14]
+    np.testing.assert_array_equal(ElliottGauss()(above), AdaptoSwelliGauss()(above))
+
+
+@pytest.mark.parametrize("join", ["offset", "scale"])
+@pytest.mark.parametrize("kw", SETTINGS)
+def test_continuous_variant_is_continuous_at_alpha(join, kw):
+    f = ContinuousAdaptoSwelliGauss(join=join, **kw)
+    a = f.alpha
+    left, right = float(f(a)), float(f(np.nextafter(a, np.inf)))
+    assert abs(right - left) < 1e-12
+    # a small step to the right moves it by about the right-hand slope, not by a jump
+    h = 1e-7
+    assert abs(float(f(a + h)) - left) < 10 * h
+
+
+@pytest.mark.parametrize("join", ["offset", "scale"])
+def test_continuous_variant_keeps_swish_below_and_moves_the_upper_branch(join, rng):
+    f = ContinuousAdaptoSwelliGauss(join=join)
+    x = rng.uniform(-6, 6, 400)
+    below, above = x[x <= 0.14], x[x > 0.14]
+    np.testing.assert_allclose(f(below), _swish(below), rtol=1e-14)
+    gap = _swish(0.14) - _eg(0.14)
+    expected = _eg(above) + gap if join == "offset" else _eg(above) * _swish(0.14) / _eg(0.14)
+    np.testing.assert_allclose(f(above), expected, rtol=1e-13)
+    assert gap > 0.01  # the paper's branches really are apart
+
+
+def test_scale_join_at_alpha_zero_matches_the_slope_limit():
+    # Both branches vanish at 0; the factor is the ratio of their slopes there, so the right-hand
+    # slope equals swish'(0) = 0.5.
+    f = ContinuousAdaptoSwelliGauss(alpha=0.0, join="scale", shift=0.6)
+    h = 1e-7
+    assert float(f(h)) / h == pytest.approx(0.5, rel=1e-5)
+
+
+@pytest.mark.parametrize("make", [lambda: ElliottGauss(), lambda: ElliottGauss(scale=1.7, shift=-0.3),
+                                  lambda: ContinuousAdaptoSwelliGauss(),
+                                  lambda: ContinuousAdaptoSwelliGauss(join="scale", alpha=-0.4,
+                                                                      beta=1.2)])
+def test_part_derivatives_match_central_differences(make, rng):
+    f = make()
+    x = rng.uniform(-5, 5, 600)
+    x = x[np.abs(x - getattr(f, "alpha", 99.0)) > 1e-3]
+    h = 1e-6
+    fd = (f(x + h) - f(x - h)) / (2 * h)
+    np.testing.assert_allclose(f.derivative(x), fd, rtol=1e-6, atol=1e-8)
+    a, dadn = f.forward(x.reshape(6, -1))
+    np.testing.assert_array_equal(a, f(x).reshape(6, -1))
+    np.testing.assert_array_equal(dadn, f.derivative(x).reshape(6, -1))
+
+
+def test_the_parts_and_variants_are_known_by_name():
+    assert get_activation("elliott_gauss", scale=2.0).scale == 2.0
+    assert get_activation("adaptoswelligauss_continuous", join="scale").join == "scale"
+    assert [get_activation(n).name for n in ADAPTOSWELLIGAUSS_VARIANTS] == ["adaptoswelligauss"] * 5
+    f = ContinuousAdaptoSwelliGauss(alpha=0.3)
+    assert get_activation(f) is f
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: get_activation("gauss"), "unknown activation"),
+    (lambda: get_activation("elliott_gauss", alpha=1.0), "hyperparameter"),
+    (lambda: get_activation(ElliottGauss(), scale=1.0), "hyperparameters apply"),
+    (lambda: get_activation(3.0), "registered name or an Activation"),
+    (lambda: ContinuousAdaptoSwelliGauss(join="mean"), "unknown adaptoswelligauss_continuous join"),
+    (lambda: ContinuousAdaptoSwelliGauss(join="scale", scale=0.0), r"scale .* must be"),
+    (lambda: ElliottGauss(shift=float("nan")), "shift must be a finite number"),
+])
+def test_bad_activation_input_is_refused_in_one_line(call, match):
+    with pytest.raises(InputError, match=match) as err:
+        call()
+    assert "\n" not in str(err.value)
