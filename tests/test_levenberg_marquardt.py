@@ -210,3 +210,30 @@ def test_bad_split(z_problem):
         train_lm(net, x, t, (split[0], split[1], np.array([80])))
     with pytest.raises(InputError):
         train_lm(net, x, t, split[:2])
+
+
+def test_an_empty_test_set_changes_nothing_but_the_test_record(z_problem):
+    # FitnetRegressor trains without a test set: the weights and the other records are those
+    # of the same training with one.
+    x, t, split = z_problem
+    net = fitnet(x, t, hidden=3, train_index=split[0], rng=0)
+    with_test, rec = train_lm(net, x, t, split, epochs=25)
+    without, rec0 = train_lm(net, x, t, (split[0], split[1], np.array([], dtype=int)), epochs=25)
+    np.testing.assert_array_equal(without.parameters(), with_test.parameters())
+    np.testing.assert_array_equal(rec0.perf, rec.perf)
+    np.testing.assert_array_equal(rec0.vperf, rec.vperf)
+    assert np.isnan(rec0.tperf).all() and np.isfinite(rec.tperf).all()
+
+
+def test_trainlm_parameters_are_checked_by_name():
+    from uavstudy.prediction.levenberg_marquardt import TRAINLM_DEFAULTS, trainlm_parameters
+
+    assert trainlm_parameters() == TRAINLM_DEFAULTS
+    with pytest.raises(InputError, match="unknown trainlm parameter.*valid: epochs"):
+        trainlm_parameters(momentum=0.9)
+
+
+def test_the_trained_network_records_how_training_ended(z_problem):
+    _, best, rec = _train(z_problem, epochs=12)
+    assert best.metadata["epochs"] == rec.epochs and best.metadata["best_epoch"] == rec.best_epoch
+    assert best.metadata["stop_reason"] == rec.stop_reason and best.metadata["seed"] == 0

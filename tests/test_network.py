@@ -147,3 +147,26 @@ def test_fitnet_bad_data(swarm):
     net = fitnet(x, t, rng=0)
     with pytest.raises(InputError, match="shape"):
         net.predict(x[:, :2])
+
+
+def test_rng_is_an_int_a_generator_or_none(swarm):
+    x, t = prediction_problem(swarm, "x")
+    by_int = fitnet(x, t, hidden=3, rng=4)
+    by_gen = fitnet(x, t, hidden=3, rng=np.random.default_rng(4))
+    np.testing.assert_array_equal(by_int.parameters(), by_gen.parameters())
+    assert by_int.metadata["seed"] == 4 and "seed" not in by_gen.metadata
+    assert fitnet(x, t, hidden=3, rng=None).n_parameters == by_int.n_parameters
+    for a, b in zip(dividerand(60, rng=2), dividerand(60, rng=np.random.default_rng(2))):
+        np.testing.assert_array_equal(a, b)
+    for call in (lambda: fitnet(x, t, rng="seed"), lambda: dividerand(60, rng=-1)):
+        with pytest.raises(InputError, match="rng must be"):
+            call()
+
+
+def test_prediction_problem_reads_a_file_and_refuses_a_bare_array(swarm, tmp_path):
+    path = swarm.save(tmp_path / "s.csv")
+    for a, b in zip(prediction_problem(path, "y"), prediction_problem(swarm, "y")):
+        np.testing.assert_array_equal(a, b)
+    with pytest.raises(InputError, match="needs each UAV's waypoints.*TrajectorySet") as err:
+        prediction_problem(swarm.positions, "y")
+    assert "\n" not in str(err.value)

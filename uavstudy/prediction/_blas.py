@@ -10,17 +10,18 @@ from __future__ import annotations
 
 import contextlib
 from functools import lru_cache
+from typing import Any, Iterator
 
 
 @lru_cache(maxsize=1)
-def _controller():
+def _controller() -> Any:
     from threadpoolctl import ThreadpoolController
 
     return ThreadpoolController()
 
 
 @contextlib.contextmanager
-def single_threaded_blas():
+def single_threaded_blas() -> Iterator[None]:
     """Context manager: BLAS on one thread inside, as before outside."""
     with _controller().limit(limits=1, user_api="blas"):
         yield

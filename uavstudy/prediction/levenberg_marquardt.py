@@ -59,12 +59,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 from scipy.linalg.lapack import dposv as _posv
 from scipy.linalg.lapack import dsyevd as _syevd
 
 from .._checks import InputError, choice, finite_array, positive_int, real
+from .._display import SummaryDisplay
 from ._blas import single_threaded_blas
 from .network import Network
 
@@ -72,10 +74,14 @@ __all__ = [
     "STOP_REASONS",
     "TRAINLM_DEFAULTS",
     "TrainingRecord",
+    "available_memory",
+    "check_training_memory",
     "dense_lm_step",
     "jacobian",
     "lm_step",
     "train_lm",
+    "training_memory",
+    "trainlm_parameters",
 ]
 
 #: MATLAB ``trainlm`` defaults (``net.trainParam``).
@@ -103,8 +109,8 @@ _MU_FLOOR = 1e-20
 _ERROR_UNITS = ("original", "normalised")
 
 
-@dataclass(frozen=True)
-class TrainingRecord:
+@dataclass(frozen=True, repr=False)
+class TrainingRecord(SummaryDisplay):
     """What ``trainlm`` records, one entry per epoch 0 .. ``epochs``.
 
     Attributes
@@ -112,7 +118,8 @@ class TrainingRecord:
     epoch : numpy.ndarray of int
     perf, vperf, tperf : numpy.ndarray
         Training, validation and test MSE (in the training's error units:
-        m^2 by default) at the start of each epoch.
+        m^2 by default) at the start of each epoch (``tperf`` is NaN when the
+        test set is empty).
     mu, gradient : numpy.ndarray
         mu and the MSE gradient norm at the start of each epoch.
     val_fail : numpy.ndarray of int
@@ -145,7 +152,7 @@ class TrainingRecord:
         """Number of epochs run (Levenberg-Marquardt iterations)."""
         return int(self.epoch[-1])
 
-    def to_frame(self):
+    def to_frame(self) -> Any:
         """The per-epoch record as a pandas DataFrame indexed by epoch."""
         import pandas as pd
 
@@ -153,15 +160,127 @@ class TrainingRecord:
                              "mu": self.mu, "gradient": self.gradient, "val_fail": self.val_fail},
                             index=pd.Index(self.epoch, name="epoch"))
 
+    def _unit(self) -> str:
+        return "m2" if self.error_units == "original" else "normalised"
+
+    def summary(self) -> dict:
+        """How the training ended, as a JSON-able dict (MSEs at the best epoch)."""
+        b, u = self.best_epoch, self._unit()
+        return {"n_epochs": self.epochs, "best_epoch": int(b), "stop_reason": self.stop_reason,
+                f"train_mse_{u}": float(self.perf[b]), f"val_mse_{u}": float(self.vperf[b]),
+                f"test_mse_{u}": float(self.tperf[b]), "n_parameters": int(self.n_parameters),
+                "seconds": float(self.seconds)}
+
+    def _display_items(self) -> list:
+        unit = "m^2" if self.error_units == "original" else "normalised"
+        b = self.best_epoch
+        return [("epochs", self.epochs), ("best_epoch", b), ("stop", self.stop_reason),
+                (f"val MSE at best ({unit})", float(self.vperf[b])), ("seconds", self.seconds)]
+
+
+# --- memory: refuse a training that cannot fit, before allocating it --------------------
+def training_memory(hidden: int, n_inputs: int, n_outputs: int, n_train: int, n_samples: int,
+                    pieces: int = 1) -> int:
+    """Bytes the fast Levenberg-Marquardt step needs at its peak (an estimate).
+
+    With ``L = pieces * (n_inputs + 1)`` parameters per hidden unit, the step
+    holds a few square matrices of side ``hidden * L`` (the Schur complement,
+    its correction and their index table), the correction's factor of
+    ``hidden^2 * L * (hidden + 1)`` values, the products of pairs of hidden
+    rows over the training samples and of pairs of output-weight columns, and
+    the targets and errors. For hidden sizes large enough to matter (80 and
+    more) it is within about 25 % of the peak that ``tracemalloc`` measures.
+
+    Parameters
+    ----------
+    hidden : int
+    n_inputs, n_outputs : int
+        Inputs and outputs kept by ``removeconstantrows``.
+    n_train, n_samples : int
+        Training samples and all samples.
+    pieces : int
+        Net inputs per hidden unit (maxout: k).
+
+    Examples
+    --------
+    >>> training_memory(15, 3, 201, 350, 500) < 50e6
+    True
+    """
+    H, P = int(hidden), int(pieces)
+    R, L = H * P, P * (int(n_inputs) + 1)
+    HL = H * L
+    floats = (5 * n_outputs * n_samples + 3 * (n_inputs + 1) * n_samples  # data and errors
+              + 6 * HL * HL                                            # square matrices
+              + H * H * L * (H + 1) + H * H * (H + 1)                 # Schur correction
+              + H * (H + 1) // 2 * n_outputs                           # W2 column products
+              + R * (R + 1) // 2 * n_train + (n_inputs + 1) * (H + 1) * n_train)
+    return 8 * int(floats)
+
+
+def available_memory() -> Optional[int]:
+    """Bytes of memory available to a new allocation (Linux ``MemAvailable``), or None."""
+    import os
+
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_training_memory(hidden: int, n_inputs: int, n_outputs: int, n_train: int,
+                          n_samples: int, pieces: int = 1, workers: int = 1,
+                          name: str = "hidden", available: Optional[int] = None) -> int:
+    """Refuse, with a one-line estimate, a training whose step would not fit in memory.
+
+    ``workers`` trainings at once need ``workers`` times the memory. Returns
+    the estimate in bytes.
+
+    Examples
+    --------
+    >>> check_training_memory(20000, 3, 201, 350, 500, available=16 * 2**30)
+    Traceback (most recent call last):
+    ...
+    uavstudy._checks.InputError: hidden = 20000 needs about 299,146 GiB for the \
+Levenberg-Marquardt step, more than the 16 GiB available; hidden <= 730 fits
+    """
+    need = workers * training_memory(hidden, n_inputs, n_outputs, n_train, n_samples, pieces)
+    have = available_memory() if available is None else available
+    if have is None or need <= have:
+        return need
+    lo, hi = 0, int(hidden)  # the largest hidden size that fits, by bisection
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        ok = workers * training_memory(mid, n_inputs, n_outputs, n_train, n_samples,
+                                       pieces) <= have
+        lo, hi = (mid, hi) if ok else (lo, mid - 1)
+    per = f" ({workers} trainings at once)" if workers > 1 else ""
+    fits = f"{name} <= {lo} fits" if lo >= 1 else "no hidden size fits; free some memory"
+    raise InputError(f"{name} = {hidden} needs about {_gib(need)} for the Levenberg-Marquardt "
+                     f"step{per}, more than the {_gib(have)} available; {fits}")
+
+
+def _gib(n_bytes: float) -> str:
+    v = n_bytes / 2**30
+    return f"{v:.2g} GiB" if v < 100 else f"{v:,.0f} GiB"
+
 
 # --- the problem in the network's normalised coordinates -------------------------------
 class _Problem:
     """Inputs and targets of one training, processed once."""
 
-    def __init__(self, network: Network, inputs, targets, split, error_units):
+    def __init__(self, network: Network, inputs: Any, targets: Any, split: Sequence[Any],
+                 error_units: str) -> None:
         x = finite_array(inputs, "inputs", ndim=2)
         t = finite_array(targets, "targets", ndim=2)
-        if x.shape[1] != network.n_inputs or t.shape[1] != network.n_outputs or x.shape[0] != t.shape[0]:
+        if (x.shape[1] != network.n_inputs or t.shape[1] != network.n_outputs
+                or x.shape[0] != t.shape[0]):
             raise InputError(f"inputs and targets must have shapes (n, {network.n_inputs}) and "
                              f"(n, {network.n_outputs}), got {x.shape} and {t.shape}")
         self.net = network
@@ -215,13 +334,14 @@ class _Problem:
                                 np.asfortranarray(self.Ts[:, idx]), float(self.const_sq[idx].sum()))
         self.block["all"] = (self.X1, self.Ts, float(self.const_sq.sum()))
 
-    def unpack(self, theta):
+    def unpack(self, theta: np.ndarray) -> tuple:
         n1 = self.n1
         W1b = theta[:n1].reshape(self.hidden * self.pieces, self.n_in + 1)
         W2b = theta[n1:].reshape(self.n_out, self.hidden + 1)
         return W1b, W2b
 
-    def forward(self, theta, X1, Ts, derivative=True):
+    def forward(self, theta: np.ndarray, X1: np.ndarray, Ts: np.ndarray,
+                derivative: bool = True) -> tuple:
         """(inputs, net inputs, H~, da/dn, errors) of the columns ``X1``.
 
         ``H~`` is the hidden layer's output with a row of ones appended;
@@ -238,7 +358,8 @@ class _Problem:
         np.subtract(Ts, e, out=e)
         return X1, n, Ht, dadn, e
 
-    def forward_bounded(self, theta, X1, Ts, bound, out=None):
+    def forward_bounded(self, theta: np.ndarray, X1: np.ndarray, Ts: np.ndarray, bound: float,
+                        out: Optional[np.ndarray] = None) -> tuple:
         """:meth:`forward` without da/dn, and its SSE; stops early above ``bound``.
 
         The errors of the first quarter of the columns are summed first; when
@@ -266,7 +387,7 @@ class _Problem:
                 return None, total
         return (X1, n, Ht, None, e), total
 
-    def with_derivative(self, fw):
+    def with_derivative(self, fw: tuple) -> tuple:
         """``fw`` with da/dn filled in."""
         X1, n, Ht, dadn, e = fw
         if dadn is None:
@@ -274,12 +395,12 @@ class _Problem:
         return X1, n, Ht, dadn, e
 
     @staticmethod
-    def sse(e, const=0.0):
+    def sse(e: np.ndarray, const: float = 0.0) -> float:
         e = e.ravel(order="K")
         return float(e @ e) + const
 
 
-def _columns(fw, idx):
+def _columns(fw: tuple, idx: np.ndarray) -> tuple:
     return tuple(None if v is None else v[:, idx] for v in fw)
 
 
@@ -287,7 +408,7 @@ def _columns(fw, idx):
 class _Normal:
     """The mu-independent parts of J'J and J'e at one point, from the layer matrices."""
 
-    def __init__(self, prob: _Problem, theta, fw):
+    def __init__(self, prob: _Problem, theta: np.ndarray, fw: tuple) -> None:
         X1, _, Ht, dadn, e = fw
         _, W2b = prob.unpack(theta)
         W2 = W2b[:, :-1]
@@ -350,13 +471,14 @@ class _Normal:
         return np.concatenate([x1, x2.ravel()])
 
 
-def _single_batch(network, inputs, targets, error_units):
+def _single_batch(network: Network, inputs: Any, targets: Any, error_units: str) -> _Problem:
     error_units = choice(error_units, "error_units", _ERROR_UNITS)
     n = np.asarray(inputs).shape[0] if np.ndim(inputs) == 2 else 0
     return _Problem(network, inputs, targets, [np.arange(n)] * 3, error_units)
 
 
-def lm_step(network: Network, inputs, targets, mu: float, error_units: str = "original") -> np.ndarray:
+def lm_step(network: Network, inputs: Any, targets: Any, mu: float,
+            error_units: str = "original") -> np.ndarray:
     """One exact Levenberg-Marquardt step on all given samples, by the fast method.
 
     Parameters
@@ -380,7 +502,7 @@ def lm_step(network: Network, inputs, targets, mu: float, error_units: str = "or
         return _Normal(prob, theta, prob.forward(theta, prob.X1, prob.Ts)).solve(mu)
 
 
-def jacobian(network: Network, inputs, error_units: str = "original") -> np.ndarray:
+def jacobian(network: Network, inputs: Any, error_units: str = "original") -> np.ndarray:
     """The Jacobian of the kept outputs, explicitly (the dense reference).
 
     Rows are (output ``o``, sample ``q``) in that order, columns the
@@ -410,8 +532,8 @@ def jacobian(network: Network, inputs, error_units: str = "original") -> np.ndar
     return np.hstack([J1, J2.reshape(O * q, O * H1)])
 
 
-def dense_lm_step(network: Network, inputs, targets, mu: float, error_units: str = "original",
-                  J=None) -> np.ndarray:
+def dense_lm_step(network: Network, inputs: Any, targets: Any, mu: float,
+                  error_units: str = "original", J: Optional[np.ndarray] = None) -> np.ndarray:
     """The Levenberg-Marquardt step by the dense formula, ``solve(J'J + mu I, J'e)``.
 
     ``J`` defaults to :func:`jacobian`; pass another (e.g. finite differences)
@@ -428,7 +550,8 @@ def dense_lm_step(network: Network, inputs, targets, mu: float, error_units: str
 
 
 # --- training -----------------------------------------------------------------------------
-def _parameters(epochs, goal, max_fail, min_grad, mu, mu_dec, mu_inc, mu_max) -> dict:
+def _parameters(epochs: Any, goal: Any, max_fail: Any, min_grad: Any, mu: Any, mu_dec: Any,
+                mu_inc: Any, mu_max: Any) -> dict:
     p = {
         "epochs": positive_int(epochs, "epochs"),
         "goal": real(goal, "goal", minimum=0.0),
@@ -444,9 +567,30 @@ def _parameters(epochs, goal, max_fail, min_grad, mu, mu_dec, mu_inc, mu_max) ->
     return p
 
 
-def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, goal: float = 0.0,
-             max_fail: int = 6, min_grad: float = 1e-7, mu: float = 1e-3, mu_dec: float = 0.1,
-             mu_inc: float = 10.0, mu_max: float = 1e10, error_units: str = "original"):
+def trainlm_parameters(**options: Any) -> dict:
+    """MATLAB ``trainlm`` parameters: the defaults with ``options`` over them, each checked.
+
+    Examples
+    --------
+    >>> trainlm_parameters(max_fail=10)["max_fail"], trainlm_parameters()["mu"]
+    (10, 0.001)
+    >>> trainlm_parameters(mu_maxx=1.0)
+    Traceback (most recent call last):
+    ...
+    uavstudy._checks.InputError: unknown trainlm parameter(s) mu_maxx; valid: epochs, goal, \
+max_fail, min_grad, mu, mu_dec, mu_inc, mu_max
+    """
+    unknown = sorted(set(options) - set(TRAINLM_DEFAULTS))
+    if unknown:
+        raise InputError(f"unknown trainlm parameter(s) {', '.join(unknown)}; valid: "
+                         f"{', '.join(TRAINLM_DEFAULTS)}")
+    return _parameters(**{**TRAINLM_DEFAULTS, **options})
+
+
+def train_lm(network: Network, inputs: Any, targets: Any, split: Sequence[Any], *,
+             epochs: int = 1000, goal: float = 0.0, max_fail: int = 6, min_grad: float = 1e-7,
+             mu: float = 1e-3, mu_dec: float = 0.1, mu_inc: float = 10.0, mu_max: float = 1e10,
+             error_units: str = "original") -> tuple[Network, TrainingRecord]:
     """Train ``network`` with MATLAB ``trainlm`` (see the module docstring for the rules).
 
     Parameters
@@ -455,7 +599,8 @@ def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, go
         Initialised network (:func:`uavstudy.prediction.fitnet`).
     inputs, targets : array_like, shapes (n, n_inputs) and (n, n_outputs)
     split : (train, val, test) index arrays
-        From :func:`uavstudy.prediction.dividerand`; each non-empty.
+        From :func:`uavstudy.prediction.dividerand`. Training and validation
+        must be non-empty; an empty test set gives a test MSE of NaN.
     epochs, goal, max_fail, min_grad, mu, mu_dec, mu_inc, mu_max
         ``trainlm`` parameters, MATLAB's defaults.
     error_units : {'original', 'normalised'}
@@ -464,8 +609,15 @@ def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, go
     Returns
     -------
     network : Network
-        The weights of the best validation epoch.
+        The weights of the best validation epoch; its metadata records the
+        epochs run, the best epoch and the stop reason.
     record : TrainingRecord
+
+    Raises
+    ------
+    InputError
+        A bad parameter or split, or a step that would not fit in memory
+        (refused before it is allocated, with an estimate).
 
     Examples
     --------
@@ -473,7 +625,8 @@ def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, go
     >>> from uavstudy.prediction import dividerand, fitnet, prediction_problem
     >>> x, t = prediction_problem(generate_swarm(60, seed=0), "z")
     >>> split = dividerand(60, rng=0)
-    >>> net, rec = train_lm(fitnet(x, t, hidden=3, train_index=split[0], rng=0), x, t, split, epochs=20)
+    >>> net, rec = train_lm(fitnet(x, t, hidden=3, train_index=split[0], rng=0), x, t, split,
+    ...                     epochs=20)
     >>> rec.stop_reason in STOP_REASONS, bool(rec.perf[-1] < rec.perf[0])
     (True, True)
     """
@@ -485,21 +638,27 @@ def train_lm(network: Network, inputs, targets, split, *, epochs: int = 1000, go
     for name, idx in zip(("training", "validation", "test"), split):
         idx = np.asarray(idx)
         if idx.size == 0:
-            raise InputError(f"the {name} set is empty; every set needs >= 1 sample")
+            if name == "test":
+                continue
+            raise InputError(f"the {name} set is empty; it needs >= 1 sample")
         if idx.dtype.kind not in "iu" or idx.min() < 0 or idx.max() >= n:
             raise InputError(f"the {name} indices must be integers in [0, {n - 1}]")
+    check_training_memory(network.hidden, network.input_keep.size, network.output_keep.size,
+                          np.asarray(split[0]).size, max(n, 0), network.activation.pieces)
     start = time.perf_counter()
     prob = _Problem(network, inputs, targets, split, error_units)
     # Trial steps may overflow; they are then rejected, so the warnings are noise.
     with single_threaded_blas(), np.errstate(all="ignore"):
-        theta, record = _levenberg_marquardt(prob, params)
-    record = TrainingRecord(**{**record, "seconds": time.perf_counter() - start,
+        theta, fields = _levenberg_marquardt(prob, params)
+    record = TrainingRecord(**{**fields, "seconds": time.perf_counter() - start,
                                "n_parameters": network.n_parameters, "error_units": error_units,
                                "parameters": params})
-    return network.with_parameters(theta), record
+    trained = network.with_parameters(theta, epochs=record.epochs, best_epoch=record.best_epoch,
+                                      stop_reason=record.stop_reason)
+    return trained, record
 
 
-def _levenberg_marquardt(prob: _Problem, params: dict):
+def _levenberg_marquardt(prob: _Problem, params: dict) -> tuple:
     """The trainlm loop; returns the best parameters and the record's fields."""
     tr_idx, va_idx, te_idx = prob.split
     n_tr, n_va, n_te = prob.n_elements
@@ -514,7 +673,7 @@ def _levenberg_marquardt(prob: _Problem, params: dict):
     # so one buffer serves every trial.
     e_buffer = np.empty(T_tr.shape, order="F")
 
-    def evaluate_train(theta, bound=np.inf):
+    def evaluate_train(theta: np.ndarray, bound: float = np.inf) -> tuple:
         # The training MSE (and, for whole-matrix activations, every sample's errors);
         # an MSE known to reach ``bound`` may be returned before the errors are complete.
         if whole:
@@ -525,15 +684,17 @@ def _levenberg_marquardt(prob: _Problem, params: dict):
                                        out=e_buffer)
         return fw, (sse + c_tr) / n_tr, None
 
-    def evaluate_rest(theta, fw_all):
-        # Validation and test MSE.
+    def evaluate_rest(theta: np.ndarray, fw_all: Any) -> tuple:
+        # Validation and test MSE (NaN for an empty test set).
         if whole:
-            return (prob.sse(fw_all[4][:, va_idx], c_va) / n_va,
-                    prob.sse(fw_all[4][:, te_idx], c_te) / n_te)
-        e = prob.forward(theta, X_re, T_re, False)[4]
-        return prob.sse(e[:, :n_val], c_va) / n_va, prob.sse(e[:, n_val:], c_te) / n_te
+            e_va, e_te = fw_all[4][:, va_idx], fw_all[4][:, te_idx]
+        else:
+            e = prob.forward(theta, X_re, T_re, False)[4]
+            e_va, e_te = e[:, :n_val], e[:, n_val:]
+        tperf = prob.sse(e_te, c_te) / n_te if n_te else float("nan")
+        return prob.sse(e_va, c_va) / n_va, tperf
 
-    def normal_equations(theta, fw, fw_all):
+    def normal_equations(theta: np.ndarray, fw: tuple, fw_all: Any) -> _Normal:
         if whole:
             fw = _columns(prob.with_derivative(fw_all), tr_idx)
         return _Normal(prob, theta, prob.with_derivative(fw))

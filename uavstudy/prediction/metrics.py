@@ -16,6 +16,8 @@ larger, never smaller, than counting it as 0.
 """
 from __future__ import annotations
 
+from typing import Any, Union
+
 import numpy as np
 
 from .._checks import InputError, finite_array
@@ -26,7 +28,7 @@ __all__ = ["METRICS", "regression_metrics", "smape_upper_bound"]
 METRICS = ("mse", "rmse", "mae", "mape", "smape")
 
 
-def regression_metrics(targets, predictions) -> dict:
+def regression_metrics(targets: Any, predictions: Any) -> dict:
     """MSE, RMSE, MAE, MAPE and SMAPE of ``predictions`` against ``targets``.
 
     Parameters
@@ -53,7 +55,8 @@ def regression_metrics(targets, predictions) -> dict:
     y = finite_array(targets, "targets")
     y_hat = finite_array(predictions, "predictions")
     if y.shape != y_hat.shape:
-        raise InputError(f"targets and predictions must have the same shape, got {y.shape} and {y_hat.shape}")
+        raise InputError(f"targets and predictions must have the same shape, got {y.shape} and "
+                         f"{y_hat.shape}")
     y, y_hat = y.ravel(), y_hat.ravel()
     err = np.abs(y - y_hat)
     mse = float(np.mean(err ** 2))
@@ -75,7 +78,7 @@ def regression_metrics(targets, predictions) -> dict:
     }
 
 
-def smape_upper_bound(mse, targets) -> float:
+def smape_upper_bound(mse: Any, targets: Any) -> Union[float, np.ndarray]:
     """The largest SMAPE (%) that an MSE allows on these targets.
 
     Each SMAPE term is at most ``2 |e| / |y|`` (the denominator ``|y| + |y_hat|``

@@ -24,19 +24,26 @@ activations with an infinite active range (relu, leaky_relu, maxout), get
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import numbers
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 
-from .._checks import InputError, choice, finite_array, positive_int, real
-from .activations import Activation, get_activation
+from .._checks import InputError, as_rng, choice, finite_array, positive_int, real
+from .._display import SummaryDisplay
+from .activations import Activation, ActivationLike, get_activation
 
 __all__ = [
     "INPUT_MODES",
     "MapMinMax",
     "Network",
+    "as_prediction_set",
     "dividerand",
     "fitnet",
+    "hidden_net_inputs",
     "nguyen_widrow",
     "prediction_problem",
     "removeconstantrows",
@@ -44,15 +51,48 @@ __all__ = [
 
 INPUT_MODES = ("axis", "all")
 _AXES = ("x", "y", "z")
+#: What the prediction functions accept as trajectories: a TrajectorySet or a file path.
+TrajectoriesLike = Any
 
 
 # --- data: the prediction problem of one axis ------------------------------------------
-def prediction_problem(trajectories, axis: str, inputs: str = "axis"):
+def as_prediction_set(data: TrajectoriesLike, name: str = "trajectories") -> Any:
+    """The trajectories as a :class:`~uavstudy.data.TrajectorySet` that knows its waypoints.
+
+    Every prediction function takes its trajectories through this:
+    :func:`uavstudy.data.as_trajectories` reads a set, a path or an array, and
+    a set without waypoints (a bare positions array) is refused with one
+    line, since the networks learn each UAV's positions from its waypoints.
+
+    Examples
+    --------
+    >>> as_prediction_set(np.zeros((3, 5, 3)))
+    Traceback (most recent call last):
+    ...
+    uavstudy._checks.InputError: trajectories: prediction needs each UAV's waypoints, and a bare \
+positions array has none; give a TrajectorySet (generate_swarm, load_trajectories) or a \
+trajectory file (.npz, .csv, .mat)
+    """
+    from ..data import AssumptionWarning, as_trajectories, has_waypoints
+
+    with warnings.catch_warnings():  # the clock of a bare array does not matter: it is refused
+        warnings.simplefilter("ignore", AssumptionWarning)
+        ts = as_trajectories(data)
+    if not has_waypoints(ts):
+        raise InputError(f"{name}: prediction needs each UAV's waypoints, and a bare positions "
+                         "array has none; give a TrajectorySet (generate_swarm, "
+                         "load_trajectories) or a trajectory file (.npz, .csv, .mat)")
+    return ts
+
+
+def prediction_problem(trajectories: TrajectoriesLike, axis: str,
+                       inputs: str = "axis") -> tuple[np.ndarray, np.ndarray]:
     """Inputs and targets of one axis's network (SPEC section 2).
 
     Parameters
     ----------
-    trajectories : uavstudy.data.TrajectorySet
+    trajectories : uavstudy.data.TrajectorySet or path
+        Not a bare positions array: see :func:`as_prediction_set`.
     axis : {'x', 'y', 'z'}
     inputs : {'axis', 'all'}
         ``axis``: that axis's [start, intermediate, destination];
@@ -70,8 +110,9 @@ def prediction_problem(trajectories, axis: str, inputs: str = "axis"):
     >>> x.shape, t.shape
     ((4, 3), (4, 201))
     """
+    trajectories = as_prediction_set(trajectories)
     axis = choice(axis, "axis", _AXES)
-    inputs = choice(inputs, "input mode", INPUT_MODES)
+    inputs = choice(inputs, "inputs", INPUT_MODES)
     if inputs == "axis":
         x = trajectories.axis_waypoints(axis)
     else:
@@ -85,7 +126,8 @@ def _round_half_up(v: float) -> int:
     return int(np.floor(v + 0.5))  # MATLAB round for non-negative values
 
 
-def dividerand(n: int, ratios=(0.7, 0.15, 0.15), rng=None):
+def dividerand(n: int, ratios: Sequence[float] = (0.7, 0.15, 0.15),
+               rng: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Random division into training, validation and test indices (MATLAB ``dividerand``).
 
     As MATLAB: ``round(val / total * n)`` validation and ``round(test / total * n)``
@@ -97,7 +139,8 @@ def dividerand(n: int, ratios=(0.7, 0.15, 0.15), rng=None):
         Number of samples.
     ratios : (float, float, float)
         Train, validation and test ratios (non-negative, positive sum).
-    rng : numpy.random.Generator or int, optional
+    rng : int, numpy.random.Generator or None
+        Source of the permutation.
 
     Returns
     -------
@@ -117,11 +160,13 @@ def dividerand(n: int, ratios=(0.7, 0.15, 0.15), rng=None):
     """
     n = positive_int(n, "number of samples")
     try:
-        r = [real(v, "split ratio", minimum=0.0) for v in ratios]
+        r = [real(v, "each split ratio", minimum=0.0) for v in ratios]
     except TypeError:
-        raise InputError(f"split ratios must be three numbers (train, val, test), got {ratios!r}") from None
+        raise InputError(f"ratios must be three numbers (train, val, test), got "
+                         f"{ratios!r}") from None
     if len(r) != 3 or sum(r) <= 0:
-        raise InputError(f"split ratios must be three non-negative numbers with a positive sum, got {ratios!r}")
+        raise InputError(f"ratios must be three non-negative numbers with a positive sum, "
+                         f"got {ratios!r}")
     total = sum(r)
     n_val = _round_half_up(r[1] / total * n)
     n_test = _round_half_up(r[2] / total * n)
@@ -132,15 +177,14 @@ def dividerand(n: int, ratios=(0.7, 0.15, 0.15), rng=None):
         raise InputError(f"the split {r[0]:g}/{r[1]:g}/{r[2]:g} of {n} samples leaves the "
                          f"{' and '.join(empty)} {'set' if len(empty) == 1 else 'sets'} empty; "
                          "every set needs >= 1 sample")
-    rng = np.random.default_rng(rng)
-    perm = rng.permutation(n)
+    perm = as_rng(rng).permutation(n)
     val = np.sort(perm[:n_val])
     test = np.sort(perm[n_val:n_val + n_test])
     train = np.sort(perm[n_val + n_test:])
     return train, val, test
 
 
-def removeconstantrows(rows: np.ndarray, max_range: float = 0.0) -> np.ndarray:
+def removeconstantrows(rows: Any, max_range: float = 0.0) -> np.ndarray:
     """Indices of the rows (features x samples) whose range exceeds ``max_range``.
 
     MATLAB ``removeconstantrows`` keeps a row when ``max - min > max_range``.
@@ -192,11 +236,12 @@ class MapMinMax:
 
 
 # --- initialisation -----------------------------------------------------------------------
-def _rands(rng, *shape) -> np.ndarray:
+def _rands(rng: np.random.Generator, *shape: int) -> np.ndarray:
     return rng.uniform(-1.0, 1.0, size=shape)
 
 
-def nguyen_widrow(n_neurons: int, input_range: np.ndarray, active_range, rng):
+def nguyen_widrow(n_neurons: int, input_range: Any, active_range: Sequence[float],
+                  rng: Any) -> tuple[np.ndarray, np.ndarray]:
     """Weights and biases of one layer as MATLAB ``initnw`` computes them.
 
     Nguyen and Widrow (1990): weight magnitude ``0.7 * s^(1/r)`` for ``s``
@@ -213,7 +258,7 @@ def nguyen_widrow(n_neurons: int, input_range: np.ndarray, active_range, rng):
         [min, max] of each input.
     active_range : (float, float)
         Active input range of the transfer function.
-    rng : numpy.random.Generator
+    rng : int, numpy.random.Generator or None
 
     Returns
     -------
@@ -227,6 +272,7 @@ def nguyen_widrow(n_neurons: int, input_range: np.ndarray, active_range, rng):
     ((15, 3), True)
     """
     s = positive_int(n_neurons, "n_neurons")
+    rng = as_rng(rng)
     pr = np.asarray(input_range, dtype=float).reshape(-1, 2)
     r = pr.shape[0]
     lo, hi = (float(v) for v in active_range)
@@ -252,7 +298,7 @@ def nguyen_widrow(n_neurons: int, input_range: np.ndarray, active_range, rng):
 
 # --- the network ----------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
-class Network:
+class Network(SummaryDisplay):
     """A one-hidden-layer ``fitnet`` with its processing settings and weights.
 
     Attributes
@@ -271,6 +317,9 @@ class Network:
     b1 : numpy.ndarray, shape (hidden * pieces,)
     W2 : numpy.ndarray, shape (kept outputs, hidden)
     b2 : numpy.ndarray, shape (kept outputs,)
+    metadata : dict
+        What made it (JSON values): the seed of its initial weights, and
+        after training the axis, the inputs and how the training ended.
     """
 
     activation: Activation
@@ -285,16 +334,17 @@ class Network:
     b1: np.ndarray
     W2: np.ndarray
     b2: np.ndarray
+    metadata: dict = field(default_factory=dict)
 
     @property
     def hidden(self) -> int:
         """Number of hidden units."""
-        return self.W2.shape[1]
+        return int(self.W2.shape[1])
 
     @property
     def n_parameters(self) -> int:
         """Number of weights and biases (3,276 for 3 -> 15 -> 201)."""
-        return self.W1.size + self.b1.size + self.W2.size + self.b2.size
+        return int(self.W1.size + self.b1.size + self.W2.size + self.b2.size)
 
     def parameters(self) -> np.ndarray:
         """All weights and biases as one vector.
@@ -305,23 +355,31 @@ class Network:
         return np.concatenate([np.hstack([self.W1, self.b1[:, None]]).ravel(),
                                np.hstack([self.W2, self.b2[:, None]]).ravel()])
 
-    def with_parameters(self, theta) -> "Network":
-        """A copy with the weights and biases of the vector ``theta``."""
+    def with_parameters(self, theta: Any, **metadata: Any) -> "Network":
+        """A copy with the weights and biases of the vector ``theta`` (and extra metadata)."""
         theta = np.asarray(theta, dtype=float)
         if theta.shape != (self.n_parameters,):
-            raise InputError(f"parameter vector must have shape ({self.n_parameters},), got {theta.shape}")
+            raise InputError(f"theta must have shape ({self.n_parameters},), got {theta.shape}")
         W1, b1, W2, b2 = _unpack(theta, self.W1.shape, self.W2.shape)
         return Network(self.activation, self.n_inputs, self.n_outputs, self.input_keep,
                        self.input_scaling, self.output_keep, self.output_scaling,
-                       self.output_constants, W1, b1, W2, b2)
+                       self.output_constants, W1, b1, W2, b2, {**self.metadata, **metadata})
 
-    def normalised_inputs(self, inputs) -> np.ndarray:
+    def normalised_inputs(self, inputs: Any) -> np.ndarray:
         """Processed inputs, shape (kept inputs, n_samples)."""
         x = _check_inputs(inputs, self.n_inputs)
         return self.input_scaling.apply(x.T[self.input_keep])
 
-    def predict(self, inputs) -> np.ndarray:
+    def net_inputs(self, inputs: Any) -> np.ndarray:
+        """The hidden layer's net inputs, ``W1 @ x + b1``: (hidden * pieces) x samples."""
+        return self.W1 @ self.normalised_inputs(inputs) + self.b1[:, None]
+
+    def predict(self, inputs: Any) -> np.ndarray:
         """The network's outputs in original units, shape (n_samples, n_outputs).
+
+        For an activation that is not elementwise (the authors' median and
+        index variants) the outputs depend on the samples predicted together,
+        as MATLAB's ``net(inputs)`` does.
 
         Examples
         --------
@@ -332,34 +390,104 @@ class Network:
         (20, 201)
         """
         xn = self.normalised_inputs(inputs)
-        a, _ = self.activation.forward(self.W1 @ xn + self.b1[:, None])
+        a, _ = self.activation.forward(self.W1 @ xn + self.b1[:, None], derivative=False)
         yn = self.W2 @ a + self.b2[:, None]
         out = np.repeat(self.output_constants[:, None], xn.shape[1], axis=1)
         out[self.output_keep] = self.output_scaling.reverse(yn)
         return out.T
 
+    # --- keeping what was trained ------------------------------------------------------------
+    def save(self, path: Union[str, Path]) -> Path:
+        """Write the network to ``path`` (``.npz``) atomically: weights, processing, metadata.
+
+        :meth:`load` gives back a network whose predictions are bit-identical.
+        The file holds the weights and biases, the ``removeconstantrows`` and
+        ``mapminmax`` settings, the activation's :meth:`~Activation.config`,
+        the hidden size, the metadata (seed, axis, training) and the package
+        version. The same network gives the same bytes.
+
+        Examples
+        --------
+        >>> import tempfile, os
+        >>> from uavstudy.data import generate_swarm
+        >>> x, t = prediction_problem(generate_swarm(20, seed=0), "x")
+        >>> net = fitnet(x, t, hidden=4, rng=0)
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     back = Network.load(net.save(os.path.join(d, "net.npz")))
+        >>> bool(np.array_equal(back.predict(x), net.predict(x)))
+        True
+        """
+        from .network_file import write_network
+
+        return write_network(self, path)
+
+    @classmethod
+    def load(cls, path: Union[str, Path]) -> "Network":
+        """Read a network written by :meth:`save`; a corrupt or foreign file gives one line.
+
+        The activation is rebuilt from its config: a custom activation must be
+        registered (:func:`~uavstudy.prediction.register_activation`) first.
+        """
+        from .network_file import read_network
+
+        return read_network(path)
+
+    # --- display -------------------------------------------------------------------------------
+    def _display_items(self) -> list:
+        items = [("inputs kept", f"{self.input_keep.size} of {self.n_inputs}"),
+                 ("hidden", f"{self.hidden} {self.activation.name}"),
+                 ("outputs", f"{self.output_keep.size} linear + "
+                             f"{self.n_outputs - self.output_keep.size} constant"),
+                 ("parameters", self.n_parameters)]
+        items += [(k, self.metadata[k]) for k in ("axis", "seed", "epochs", "stop_reason")
+                  if k in self.metadata]
+        return items
+
+    def summary(self) -> dict:
+        """The network's sizes, activation and metadata as a JSON-able dict."""
+        return {"n_inputs": self.n_inputs, "n_inputs_kept": int(self.input_keep.size),
+                "hidden": self.hidden, "activation": self.activation.config(),
+                "n_outputs": self.n_outputs, "n_outputs_kept": int(self.output_keep.size),
+                "n_parameters": self.n_parameters, **self.metadata}
+
     def __repr__(self) -> str:
         return (f"Network({self.input_keep.size} -> {self.hidden} {self.activation.name} -> "
-                f"{self.output_keep.size} linear (+{self.n_outputs - self.output_keep.size} constant); "
-                f"{self.n_parameters} parameters)")
+                f"{self.output_keep.size} linear (+{self.n_outputs - self.output_keep.size} "
+                f"constant); {self.n_parameters} parameters)")
 
 
-def _unpack(theta, w1_shape, w2_shape):
+def hidden_net_inputs(network: Network, inputs: Any) -> np.ndarray:
+    """The net-input matrix of a network's hidden layer, neurons x samples (MATLAB's layout).
+
+    What the activation is applied to: ``W1 @ x + b1`` for the processed inputs
+    ``x`` of every sample, in sample order.
+
+    Examples
+    --------
+    >>> from uavstudy.data import generate_swarm
+    >>> x, t = prediction_problem(generate_swarm(8, seed=0), "x")
+    >>> hidden_net_inputs(fitnet(x, t, hidden=4, rng=0), x).shape
+    (4, 8)
+    """
+    return network.net_inputs(inputs)
+
+
+def _unpack(theta: np.ndarray, w1_shape: tuple, w2_shape: tuple) -> tuple:
     n1 = w1_shape[0] * (w1_shape[1] + 1)
     h = theta[:n1].reshape(w1_shape[0], w1_shape[1] + 1)
     o = theta[n1:].reshape(w2_shape[0], w2_shape[1] + 1)
     return h[:, :-1].copy(), h[:, -1].copy(), o[:, :-1].copy(), o[:, -1].copy()
 
 
-def _check_inputs(inputs, n_inputs=None) -> np.ndarray:
+def _check_inputs(inputs: Any, n_inputs: Optional[int] = None) -> np.ndarray:
     x = finite_array(inputs, "inputs", ndim=2)
     if n_inputs is not None and x.shape[1] != n_inputs:
         raise InputError(f"inputs must have shape (n_samples, {n_inputs}), got {x.shape}")
     return x
 
 
-def fitnet(inputs, targets, hidden: int = 15, activation="tanh", train_index=None, rng=None,
-           fit_scaling: str = "train") -> Network:
+def fitnet(inputs: Any, targets: Any, hidden: int = 15, activation: ActivationLike = "tanh",
+           train_index: Any = None, rng: Any = None, fit_scaling: str = "train") -> Network:
     """An initialised (untrained) ``fitnet``: processing fitted, weights by ``initnw``.
 
     Parameters
@@ -369,11 +497,12 @@ def fitnet(inputs, targets, hidden: int = 15, activation="tanh", train_index=Non
     hidden : int
         Hidden units (paper: 15; the authors' script: 10).
     activation : str or Activation
-        See :func:`uavstudy.prediction.get_activation`.
+        A registered name (:func:`uavstudy.prediction.activation_names`) or an
+        instance.
     train_index : array_like of int, optional
         Samples the processing settings are fitted on (default: all).
-    rng : numpy.random.Generator or int, optional
-        Source of the initial weights.
+    rng : int, numpy.random.Generator or None
+        Source of the initial weights (an int is recorded as the network's seed).
     fit_scaling : {'train', 'all'}
         Fit ``removeconstantrows`` and ``mapminmax`` on the training samples
         (the study's default) or on all samples (MATLAB's ``train``).
@@ -395,10 +524,12 @@ def fitnet(inputs, targets, hidden: int = 15, activation="tanh", train_index=Non
         raise InputError(f"inputs and targets must have the same number of samples, "
                          f"got {x.shape[0]} and {t.shape[0]}")
     hidden = positive_int(hidden, "hidden")
-    act = activation if isinstance(activation, Activation) else get_activation(activation)
+    act = get_activation(activation)
     fit_scaling = choice(fit_scaling, "fit_scaling", ("train", "all"))
-    rng = np.random.default_rng(rng)
-    rows = np.arange(x.shape[0]) if train_index is None or fit_scaling == "all" else np.asarray(train_index)
+    seed = int(rng) if isinstance(rng, numbers.Integral) and not isinstance(rng, bool) else None
+    gen = as_rng(rng)
+    rows = (np.arange(x.shape[0]) if train_index is None or fit_scaling == "all"
+            else np.asarray(train_index))
     if rows.size == 0:
         raise InputError("the training set is empty; it needs >= 1 sample")
     xr, tr = x[rows].T, t[rows].T
@@ -409,13 +540,15 @@ def fitnet(inputs, targets, hidden: int = 15, activation="tanh", train_index=Non
     in_map = MapMinMax.fit(xr[in_keep])
     out_map = MapMinMax.fit(tr[out_keep])
     constants = tr[:, 0].copy()
-    n_in = in_keep.size
     # Hidden layer: Nguyen-Widrow over the processed input range [-1, 1].
     proc = in_map.apply(xr[in_keep])
     in_range = np.column_stack([proc.min(axis=1), proc.max(axis=1)])
-    W1, b1 = nguyen_widrow(hidden * act.pieces, in_range, act.active_range, rng)
+    W1, b1 = nguyen_widrow(hidden * act.pieces, in_range, act.active_range, gen)
     # Output layer: purelin has an infinite active range, so initnw uses rands.
-    W2 = _rands(rng, out_keep.size, hidden)
-    b2 = _rands(rng, out_keep.size)
+    W2 = _rands(gen, out_keep.size, hidden)
+    b2 = _rands(gen, out_keep.size)
+    metadata: dict = {"fit_scaling": fit_scaling}
+    if seed is not None:
+        metadata["seed"] = seed
     return Network(act, x.shape[1], t.shape[1], in_keep, in_map, out_keep, out_map, constants,
-                   W1, b1, W2, b2)
+                   W1, b1, W2, b2, metadata)
