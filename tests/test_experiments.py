@@ -1,4 +1,8 @@
-"""The seed grid: shared splits, tidy tables, the linear baseline and the summaries."""
+"""One trainer and one grid: shared splits, noise seeded and measured against clean targets,
+tidy tables, pure cells and pluggable executors, the linear baseline, the summaries, the bare
+array and out-of-memory refusals."""
+import concurrent.futures as cf
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -6,8 +10,9 @@ import pytest
 from uavstudy import InputError
 from uavstudy.data import generate_swarm
 from uavstudy.paper import activation_table
-from uavstudy.prediction.experiments import (RESULT_COLUMNS, format_summary, linear_baseline, ranking,
-                                             run_grid, summary_table, train_axis)
+from uavstudy.prediction import (NOISE_COLUMNS, RESULT_COLUMNS, aggregate_over_seeds,
+                                 format_summary, linear_baseline, noise_table, prediction_cell,
+                                 ranking, run_grid, summary_table, tidy_rows, train_axis)
 from uavstudy.prediction.metrics import regression_metrics
 from uavstudy.prediction.network import prediction_problem
 
@@ -39,6 +44,60 @@ def test_train_axis_metrics_are_those_of_the_returned_network(swarm):
     assert run.metrics["test"] == regression_metrics(t[te], run.network.predict(x[te]))
 
 
+def test_a_whole_matrix_variant_predicts_all_samples_at_once(swarm):
+    # The median switch depends on the batch: the UAVs are predicted together, in sample order,
+    # as MATLAB's net(inputs) does.
+    run = train_axis(swarm, "x", "adaptoswelligauss_median", seed=0, hidden=3, epochs=4)
+    x, t = prediction_problem(swarm, "x")
+    te = run.split[2]
+    assert run.metrics["test"] == regression_metrics(t[te], run.network.predict(x)[te])
+    assert run.metrics["test"] != regression_metrics(t[te], run.network.predict(x[te]))
+
+
+def test_noise_is_seeded_and_measured_against_clean_targets(swarm):
+    kw = dict(seed=1, hidden=3, epochs=5, noise=0.3)
+    a = train_axis(swarm, "x", "elliott_gauss", **kw)
+    b = train_axis(swarm, "x", "elliott_gauss", **kw)
+    np.testing.assert_array_equal(a.network.parameters(), b.network.parameters())
+    assert a.metrics == b.metrics
+    c = train_axis(swarm, "x", "elliott_gauss", **{**kw, "seed": 2})
+    assert c.metrics["train"]["mse"] != a.metrics["train"]["mse"]
+    x, t = prediction_problem(swarm, "x")
+    te = a.split[2]
+    assert a.metrics["test_clean"] == regression_metrics(t[te], a.network.predict(x[te]))
+    assert a.metrics["test_clean"]["mse"] != a.metrics["test"]["mse"]
+    # the same split and initial weights as without noise: only the targets change
+    clean = train_axis(swarm, "x", "elliott_gauss", seed=1, hidden=3, epochs=0 + 5)
+    for u, v in zip(a.split, clean.split):
+        np.testing.assert_array_equal(u, v)
+    assert "test_clean" not in clean.metrics
+
+
+def test_noise_has_the_requested_size():
+    # On minjerk data the linear map is exact, so its training residual is the noise minus its
+    # projection on the 4 regressors: E[MSE] = sigma^2 (n - 4) / n. Against the clean targets
+    # it only carries the small estimation error.
+    big = generate_swarm(300, seed=5)
+    sigma = 0.5
+    df = run_grid(big, axes=["x"], activations=["swish"], seeds=[0], noise=[sigma], hidden=2,
+                  epochs=1)
+    lin = df[df.activation == "linear"].set_index("split")
+    n = lin.loc["train", "n"] // 201
+    assert lin.loc["train", "mse"] == pytest.approx(sigma ** 2 * (n - 4) / n, rel=0.03)
+    assert lin.loc["test", "mse"] == pytest.approx(sigma ** 2, rel=0.1)
+    assert lin.loc["test_clean", "mse"] < 0.05 * sigma ** 2
+
+
+def test_a_reference_must_share_the_waypoints(swarm):
+    with pytest.raises(InputError, match="same UAVs, waypoints"):
+        train_axis(swarm, "x", reference=generate_swarm(40, seed=4), epochs=1)
+    moved = swarm.with_positions(swarm.positions + 0.01)
+    run = train_axis(swarm, "x", hidden=2, epochs=3, reference=moved)
+    x, t = prediction_problem(moved, "x")
+    te = run.split[2]
+    assert run.metrics["test_clean"] == regression_metrics(t[te], run.network.predict(x[te]))
+
+
 def test_linear_baseline_is_exact_on_minjerk(swarm):
     # Every minjerk position is a linear function of the waypoints.
     for axis in "xyz":
@@ -61,10 +120,102 @@ def test_grid_is_tidy(grid):
     assert grid.loc[grid["activation"] != "linear", "epochs"].le(8).all()
 
 
-def test_grid_does_not_depend_on_workers(swarm, grid):
-    two = run_grid(swarm, axes=["z"], activations=["tanh", "swish"], seeds=[0, 1], hidden=3, epochs=8,
-                   dataset="small", workers=2)
+def test_grid_does_not_depend_on_workers_or_executor(swarm, grid):
+    kw = dict(axes=["z"], activations=["tanh", "swish"], seeds=[0, 1], hidden=3, epochs=8,
+              dataset="small")
+    two = run_grid(swarm, workers=2, **kw)
     pd.testing.assert_frame_equal(grid.drop(columns="seconds"), two.drop(columns="seconds"))
+    with cf.ThreadPoolExecutor(max_workers=2) as pool:
+        threads = run_grid(swarm, executor=pool, **kw)
+    pd.testing.assert_frame_equal(grid.drop(columns="seconds"), threads.drop(columns="seconds"))
+
+
+def test_the_grid_is_made_of_pure_cells(swarm, grid):
+    # Each cell is prediction_cell(params, seed) -> one flat record, as a sweep runner calls it.
+    params = {"data": swarm, "axis": "z", "activation": "swish", "hidden": 3, "epochs": 8,
+              "dataset": "small"}
+    record = prediction_cell(params, 1)
+    assert record == {**prediction_cell(params, 1), "seconds": record["seconds"]}
+    assert all(np.isscalar(v) for v in record.values())
+    rows = pd.DataFrame(tidy_rows(record))[list(RESULT_COLUMNS)]
+    expected = grid[(grid.activation == "swish") & (grid.seed == 1)].reset_index(drop=True)
+    pd.testing.assert_frame_equal(rows.drop(columns="seconds"), expected.drop(columns="seconds"))
+    baseline = prediction_cell({**params, "activation": "linear"}, 1)
+    assert baseline["activation"] == "linear" and baseline["test_mse"] < 1e-20
+
+
+def test_the_grid_reads_a_path_and_caches_it(swarm, tmp_path):
+    path = swarm.save(tmp_path / "swarm.npz")
+    kw = dict(axes=["x"], activations=["tanh"], seeds=[0], hidden=2, epochs=3)
+    pd.testing.assert_frame_equal(run_grid(path, **kw).drop(columns="seconds"),
+                                  run_grid(swarm, **kw).drop(columns="seconds"))
+    rec = prediction_cell({"data": str(path), "axis": "x", "activation": "tanh", "hidden": 2,
+                           "epochs": 3}, 0)
+    assert rec["test_mse"] == run_grid(swarm, **kw).query("split == 'test'")["mse"].iloc[0]
+
+
+def test_a_noise_grid_is_tidy_and_summarised(swarm):
+    kw = dict(activations={"cont": "adaptoswelligauss_continuous", "tanh": "tanh"},
+              axes=["x", "z"], seeds=[0, 1], noise=[0.0, 0.05], hidden=3, epochs=4,
+              dataset="small")
+    a = run_grid(swarm, **kw)
+    assert list(a.columns) == list(NOISE_COLUMNS)
+    assert len(a) == 2 * 2 * 2 * 4 * 3  # axes x noise x seeds x splits x (two + linear)
+    assert set(a.activation) == {"cont", "tanh", "linear"} and set(a.noise) == {0.0, 0.05}
+    quiet = a[a.noise == 0.0]
+    pd.testing.assert_series_equal(
+        quiet[quiet.split == "test"]["mse"].reset_index(drop=True),
+        quiet[quiet.split == "test_clean"]["mse"].reset_index(drop=True))
+    s = aggregate_over_seeds(a[a.axis == "x"], by=("noise", "activation"), split="test_clean")
+    sub = a[(a.axis == "x") & (a.split == "test_clean") & (a.activation == "tanh") & (a.noise == 0.05)]
+    assert s.loc[(0.05, "tanh"), "mse_median"] == np.median(sub.mse)
+    assert s.loc[(0.05, "tanh"), "seeds"] == 2
+    table = noise_table(a[a.axis == "x"])
+    assert list(table.columns) == ["cont", "tanh", "linear"] and list(table.index) == [0.0, 0.05]
+    assert table.loc[0.05, "tanh"] == np.median(sub.mse)
+
+
+def test_a_bare_array_is_refused_with_what_prediction_needs(swarm):
+    bare = swarm.positions.copy()
+    for call in (lambda: train_axis(bare, "x"), lambda: run_grid(bare, seeds=[0]),
+                 lambda: prediction_problem(bare, "x"), lambda: linear_baseline(bare, "x"),
+                 lambda: train_axis(swarm, "x", noise=0.1, reference=bare)):
+        with pytest.raises(InputError, match="needs each UAV's waypoints") as err:
+            call()
+        assert "\n" not in str(err.value) and "TrajectorySet" in str(err.value)
+
+
+def test_a_request_too_large_for_memory_is_refused_before_allocating(swarm):
+    import tracemalloc
+
+    tracemalloc.start()
+    with pytest.raises(InputError, match=r"hidden = 100000 needs about .* GiB.*hidden <= \d+ fits"):
+        train_axis(swarm, "x", hidden=100000, epochs=1)
+    with pytest.raises(InputError, match=r"\(2 trainings at once\)"):
+        run_grid(swarm, hidden=3000, workers=2, seeds=[0])
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert peak < 200e6  # refused from the estimate, not by running out
+
+
+def test_the_memory_estimate_follows_the_real_peak(swarm):
+    # The estimate against tracemalloc's peak over a short training, for a few sizes.
+    import tracemalloc
+
+    from uavstudy.prediction import dividerand, fitnet, train_lm, training_memory
+
+    big = generate_swarm(120, seed=0)
+    for axis, act, hidden in (("x", "tanh", 80), ("z", "maxout", 60), ("x", "tanh", 150)):
+        x, t = prediction_problem(big, axis)
+        split = dividerand(120, rng=0)
+        net = fitnet(x, t, hidden=hidden, activation=act, train_index=split[0], rng=0)
+        tracemalloc.start()
+        train_lm(net, x, t, split, epochs=2)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        est = training_memory(hidden, net.input_keep.size, net.output_keep.size, split[0].size,
+                              120, net.activation.pieces)
+        assert 0.75 * peak < est < 1.33 * peak, (axis, act, hidden, peak, est)
 
 
 def test_summary_medians_and_paper_columns(grid):
@@ -82,9 +233,21 @@ def test_summary_medians_and_paper_columns(grid):
     assert f.loc["tanh", "mse"].count("e") == 3  # median [min, max], scientific
 
 
-@pytest.mark.parametrize("kwargs", [{"axes": ["w"]}, {"activations": ["nope"]}, {"seeds": [-1]},
-                                    {"hidden": 0}, {"epochs": 0}, {"ratios": (0.7, 0.0, 0.3)},
-                                    {"seeds": []}])
-def test_grid_refuses_bad_input(swarm, kwargs):
-    with pytest.raises(InputError):
+@pytest.mark.parametrize("kwargs, message", [
+    ({"axes": ["w"]}, "unknown axis"), ({"axes": []}, "at least one of x, y, z"),
+    ({"axes": ["x", "x"]}, "each once"), ({"activations": ["nope"]}, "unknown activation"),
+    ({"activations": []}, "at least one activation"),
+    ({"activations": ["tanh", "tanh"]}, "appears twice"),
+    ({"activations": {"linear": "tanh"}}, "labels must be"), ({"seeds": [-1]}, "seeds"),
+    ({"seeds": []}, "must not be empty"), ({"seeds": "5:2"}, "reversed"),
+    ({"hidden": 0}, "hidden must be"), ({"epochs": 0}, "epochs must be"),
+    ({"ratios": (0.7, 0.0, 0.3)}, "empty"), ({"noise": [-0.1]}, "noise level"),
+    ({"noise": []}, "at least one level"), ({"workers": 0}, "workers must be"),
+    ({"inputs": "some"}, "unknown inputs"), ({"mu_maxx": 1.0}, "unknown trainlm parameter"),
+    ({"max_fail": 0}, "max_fail must be"), ({"fit_scaling": "test"}, "unknown fit_scaling"),
+    ({"workers": 2, "executor": object()}, "not both"),
+])
+def test_grid_refuses_bad_input_in_one_line(swarm, kwargs, message):
+    with pytest.raises(InputError, match=message) as err:
         run_grid(swarm, **{"axes": ["z"], "activations": ["tanh"], "seeds": [0], **kwargs})
+    assert "\n" not in str(err.value)

@@ -1,15 +1,42 @@
-"""Chapters 2-3: trajectory prediction with one-hidden-layer networks (SPEC section 2)."""
+"""Chapters 2-3: trajectory prediction with one-hidden-layer networks (SPEC section 2).
+
+The modules, one concept each:
+
+* :mod:`~uavstudy.prediction.activations`: the activation functions, the base
+  class :class:`Activation` to write a new one, and the registry of names;
+* :mod:`~uavstudy.prediction.network`: MATLAB ``fitnet`` (processing,
+  initialisation, division) and :class:`Network`, which saves and loads;
+* :mod:`~uavstudy.prediction.levenberg_marquardt`: MATLAB ``trainlm`` with the
+  exact step, fast;
+* :mod:`~uavstudy.prediction.metrics`: the paper's five error measures;
+* :mod:`~uavstudy.prediction.experiments`: one training (:func:`train_axis`)
+  and the grid of trainings (:func:`run_grid`);
+* :mod:`~uavstudy.prediction.summaries`: tables over seeds;
+* :mod:`~uavstudy.prediction.shape`: shape measures of an activation;
+* :mod:`~uavstudy.prediction.ablation_experiments`: chapter 3's comparisons;
+* :mod:`~uavstudy.prediction.plots`: the figures;
+* :mod:`~uavstudy.prediction.estimator`: :class:`FitnetRegressor`, the
+  network as a scikit-learn estimator (loaded on first use; needs the
+  ``sklearn`` extra).
+"""
+from typing import Any
+
 from .activations import ACTIVATIONS
 from .activations import ADAPTOSWELLIGAUSS_VARIANTS
+from .activations import PAPER_ACTIVATIONS
 from .activations import Activation
+from .activations import activation_from_config
 from .activations import activation_names
 from .activations import get_activation
+from .activations import register_activation
+from .experiments import CLEAN_TEST
+from .experiments import NOISE_COLUMNS
+from .experiments import RESULT_COLUMNS
 from .experiments import TrainedRun
-from .experiments import format_summary
 from .experiments import linear_baseline
-from .experiments import ranking
+from .experiments import prediction_cell
 from .experiments import run_grid
-from .experiments import summary_table
+from .experiments import tidy_rows
 from .experiments import train_axis
 from .levenberg_marquardt import STOP_REASONS
 from .levenberg_marquardt import TRAINLM_DEFAULTS
@@ -18,6 +45,7 @@ from .levenberg_marquardt import dense_lm_step
 from .levenberg_marquardt import jacobian
 from .levenberg_marquardt import lm_step
 from .levenberg_marquardt import train_lm
+from .levenberg_marquardt import training_memory
 from .metrics import METRICS
 from .metrics import regression_metrics
 from .network import INPUT_MODES
@@ -25,38 +53,80 @@ from .network import MapMinMax
 from .network import Network
 from .network import dividerand
 from .network import fitnet
+from .network import hidden_net_inputs
 from .network import nguyen_widrow
 from .network import prediction_problem
 from .network import removeconstantrows
+from .shape import batch_dependence
+from .shape import branch_jump
+from .shape import derivative_error
+from .shape import shape_properties
+from .summaries import aggregate_over_seeds
+from .summaries import format_summary
+from .summaries import noise_table
+from .summaries import ranking
+from .summaries import summary_table
 
 __all__ = [
     "ACTIVATIONS",
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "Activation",
+    "CLEAN_TEST",
+    "FitnetRegressor",
     "INPUT_MODES",
     "METRICS",
     "MapMinMax",
+    "NOISE_COLUMNS",
     "Network",
+    "PAPER_ACTIVATIONS",
+    "RESULT_COLUMNS",
     "STOP_REASONS",
     "TRAINLM_DEFAULTS",
     "TrainedRun",
     "TrainingRecord",
+    "activation_from_config",
     "activation_names",
+    "aggregate_over_seeds",
+    "batch_dependence",
+    "branch_jump",
     "dense_lm_step",
+    "derivative_error",
     "dividerand",
     "fitnet",
     "format_summary",
     "get_activation",
+    "hidden_net_inputs",
     "jacobian",
     "linear_baseline",
     "lm_step",
     "nguyen_widrow",
+    "noise_table",
+    "prediction_cell",
     "prediction_problem",
     "ranking",
+    "register_activation",
     "regression_metrics",
     "removeconstantrows",
     "run_grid",
+    "shape_properties",
     "summary_table",
+    "tidy_rows",
     "train_axis",
     "train_lm",
+    "training_memory",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    # scikit-learn is optional and slow to import: FitnetRegressor loads it on first use.
+    if name == "FitnetRegressor":
+        try:
+            from .estimator import FitnetRegressor
+        except ImportError as exc:
+            if "sklearn" not in str(exc):
+                raise
+            raise ImportError("FitnetRegressor needs scikit-learn: pip install "
+                              "'uavstudy[sklearn]'") from None
+        globals()[name] = FitnetRegressor
+        return FitnetRegressor
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

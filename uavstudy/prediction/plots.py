@@ -1,20 +1,45 @@
-"""Figures of chapter 2: the activations, the network, training curves, the comparison.
+"""Figures of chapters 2 and 3: activations, the network, training curves, comparisons, sweeps.
 
-Plot helpers live beside the science they draw; the rest of
-:mod:`uavstudy.prediction` imports without matplotlib.
+Every function imports matplotlib only when called, so the rest of
+:mod:`uavstudy.prediction` imports without it.
 """
 from __future__ import annotations
 
+from typing import Any, Iterable, Mapping, Optional, Sequence, Union
+
 import numpy as np
 
-from .activations import ACTIVATIONS, get_activation
+from .._checks import finite_array
+from ..paper import ACTIVATION_HYPERPARAMETERS
+from .activations import (ADAPTOSWELLIGAUSS_VARIANTS, PAPER_ACTIVATIONS, AdaptoSwelliGauss,
+                          get_activation)
 
 __all__ = [
+    "ABLATION_LABELS",
     "draw_network",
+    "label",
     "plot_activations",
+    "plot_functions",
     "plot_metric_comparison",
+    "plot_sweeps",
     "plot_training_record",
+    "plot_variants_on_matrix",
 ]
+
+#: Display names of chapter 3's functions (the ablation's parts and the coded variants).
+ABLATION_LABELS = {
+    "swish": "swish alone",
+    "elliott": "Elliott alone",
+    "elliott_gauss": "Elliott x Gaussian alone",
+    "adaptoswelligauss": "AdaptoSwelliGauss (formula)",
+    "adaptoswelligauss_continuous": "continuous variant (ours)",
+    "adaptoswelligauss_median": "median switch",
+    "adaptoswelligauss_beta014": "sigma(0.14 x) in swish",
+    "adaptoswelligauss_index": "index, not value",
+    "adaptoswelligauss_as_coded": "as coded (all three)",
+    "tanh": "tanh",
+    "linear": "linear (least squares)",
+}
 
 _LABELS = {
     "sigmoid": "Sigmoid", "tanh": "Tanh", "relu": "ReLU", "leaky_relu": "Leaky ReLU",
@@ -28,7 +53,9 @@ def label(name: str) -> str:
     return _LABELS.get(name, name)
 
 
-def plot_activations(names=ACTIVATIONS, x=None, maxout_pieces=((1.0, 0.0), (-0.5, 0.0)), axes=None):
+def plot_activations(names: Iterable[str] = PAPER_ACTIVATIONS, x: Any = None,
+                     maxout_pieces: Sequence[Sequence[float]] = ((1.0, 0.0), (-0.5, 0.0)),
+                     axes: Any = None) -> Any:
     """Each activation and its derivative on one small panel (paper, sections 3.1-3.2).
 
     Maxout is a layer, not a function of one net input: it is drawn for one
@@ -64,7 +91,7 @@ def plot_activations(names=ACTIVATIONS, x=None, maxout_pieces=((1.0, 0.0), (-0.5
         else:
             y, dy = act(x), act.derivative(x)
         if name.startswith("adaptoswelligauss"):
-            alpha = act.alpha
+            alpha = getattr(act, "alpha")
             for part in (x <= alpha, x > alpha):
                 ax.plot(x[part], y[part], color="C0")
                 ax.plot(x[part], dy[part], color="C1", ls="--")
@@ -82,8 +109,10 @@ def plot_activations(names=ACTIVATIONS, x=None, maxout_pieces=((1.0, 0.0), (-0.5
     return fig
 
 
-def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201, activation: str = "activation",
-                 input_labels=("start", "intermediate", "destination"), shown_outputs: int = 9, ax=None):
+def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201,
+                 activation: str = "activation",
+                 input_labels: Sequence[str] = ("start", "intermediate", "destination"),
+                 shown_outputs: int = 9, ax: Any = None) -> Any:
     """The architecture of the paper's Figure 1: inputs, one hidden layer, 201 linear outputs.
 
     Drawn from the sizes of the network (e.g. ``net.input_keep.size``,
@@ -106,7 +135,7 @@ def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201, acti
     layers = [list(range(n_inputs)), list(range(hidden)), out_idx]
     xs = (0.0, 1.0, 2.0)
 
-    def ys(n, gap_at=None):
+    def ys(n: int, gap_at: Optional[int] = None) -> np.ndarray:
         y = np.linspace(1.0, 0.0, n + (1 if gap_at is not None else 0))
         return np.delete(y, gap_at) if gap_at is not None else y
 
@@ -118,7 +147,9 @@ def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201, acti
     colours = ("C2", "C0", "C3")
     for x, y, c in zip(xs, pos, colours):
         ax.scatter(np.full(len(y), x), y, s=120, color=c, edgecolor="k", linewidth=0.6, zorder=3)
-    for y, text in zip(pos[0], list(input_labels)[:n_inputs] + [f"input {i + 1}" for i in range(len(input_labels), n_inputs)]):
+    names = list(input_labels)[:n_inputs] + [f"input {i + 1}"
+                                             for i in range(len(input_labels), n_inputs)]
+    for y, text in zip(pos[0], names):
         ax.text(-0.08, y, text, ha="right", va="center", fontsize=9)
     for y, k in zip(pos[2], out_idx):
         ax.text(2.08, y, f"t = {k} s", ha="left", va="center", fontsize=8)
@@ -134,7 +165,7 @@ def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201, acti
     return fig
 
 
-def plot_training_record(record, ax=None, title: str = ""):
+def plot_training_record(record: Any, ax: Any = None, title: str = "") -> Any:
     """Training, validation and test MSE per epoch (MATLAB's ``plotperform``).
 
     Returns
@@ -157,7 +188,8 @@ def plot_training_record(record, ax=None, title: str = ""):
     return ax
 
 
-def plot_metric_comparison(summary, metric: str = "mse", ax=None, title: str = ""):
+def plot_metric_comparison(summary: Any, metric: str = "mse", ax: Any = None,
+                           title: str = "") -> Any:
     """Our median (bars: min to max over seeds) beside the paper's value, per activation.
 
     Parameters
@@ -181,7 +213,8 @@ def plot_metric_comparison(summary, metric: str = "mse", ax=None, title: str = "
     hi = summary[f"{metric}_max"].to_numpy() - med
     ax.errorbar(med, y, xerr=[lo, hi], fmt="o", color="C0", label="this study (median, min-max)")
     if f"paper_{metric}" in summary:
-        ax.plot(summary[f"paper_{metric}"].to_numpy(), y, "s", color="C3", mfc="none", label="paper")
+        ax.plot(summary[f"paper_{metric}"].to_numpy(), y, "s", color="C3", mfc="none",
+                label="paper")
     ax.set_yticks(y, [label(n) for n in names], fontsize=8)
     ax.invert_yaxis()
     ax.set_xscale("log")
@@ -189,3 +222,159 @@ def plot_metric_comparison(summary, metric: str = "mse", ax=None, title: str = "
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
     return ax
+
+
+# --- chapter 3 ------------------------------------------------------------------------------------
+def _named(activations: Union[Iterable[Any], Mapping[str, Any]]) -> dict:
+    if isinstance(activations, Mapping):
+        return {k: get_activation(v) for k, v in activations.items()}
+    return {(a if isinstance(a, str) else get_activation(a).name): get_activation(a)
+            for a in activations}
+
+
+def _plot_branches(ax: Any, f: Any, x: np.ndarray, alpha: Optional[float] = None,
+                   **style: Any) -> list:
+    y = f(x)
+    if alpha is None:
+        return ax.plot(x, y, **style)
+    lines = []
+    for part in (x <= alpha, x > alpha):
+        lines += ax.plot(x[part], y[part], **style)
+        style.pop("label", None)
+    return lines
+
+
+def plot_functions(activations: Union[Iterable[Any], Mapping[str, Any]], x: Any = None,
+                   axes: Any = None, labels: Optional[Mapping[str, str]] = None) -> Any:
+    """Each activation and its derivative (dashed), one panel each; a jump drawn as a gap.
+
+    Parameters
+    ----------
+    activations : names / Activations, or dict name -> Activation
+        Elementwise, of one net input.
+    labels : dict, optional
+        Panel titles by name (e.g. :data:`ABLATION_LABELS`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    x = np.linspace(-4.0, 4.0, 1601) if x is None else np.asarray(x, dtype=float)
+    acts = _named(activations)
+    labels = labels or {}
+    if axes is None:
+        fig, axes = plt.subplots(1, len(acts), figsize=(2.9 * len(acts), 2.6), squeeze=False,
+                                 constrained_layout=True, sharey=True)
+    else:
+        fig = np.ravel(axes)[0].figure
+    for ax, (name, f) in zip(np.ravel(axes), acts.items()):
+        alpha = getattr(f, "alpha", None)
+        _plot_branches(ax, f, x, alpha, color="C0", label="f(x)")
+        yd = f.derivative(x)
+        if alpha is None:
+            ax.plot(x, yd, color="C1", ls="--", label="f'(x)")
+        else:
+            for part in (x <= alpha, x > alpha):
+                ax.plot(x[part], yd[part], color="C1", ls="--",
+                        label="f'(x)" if part[0] else None)
+            ax.axvline(alpha, color="0.7", lw=0.8)
+        ax.axhline(0, color="0.85", lw=0.8, zorder=0)
+        ax.set_title(labels.get(name, name), fontsize=9)
+        ax.set_xlabel("x", fontsize=8)
+        ax.tick_params(labelsize=8)
+    np.ravel(axes)[0].legend(fontsize=8, loc="upper left")
+    return fig
+
+
+def plot_sweeps(summary: Any, paper: Mapping[str, float] = ACTIVATION_HYPERPARAMETERS,
+                metric: str = "mse", axes: Any = None) -> Any:
+    """One panel per hyperparameter: median test ``metric`` (min-max bars) against its value.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        :func:`~uavstudy.prediction.aggregate_over_seeds` of
+        :func:`~uavstudy.prediction.ablation_experiments.hyperparameter_sweeps`,
+        grouped by ``("parameter", "value")``.
+    paper : dict
+        The paper's values, marked by a vertical line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    parameters = list(dict.fromkeys(summary.index.get_level_values("parameter")))
+    if axes is None:
+        fig, axes = plt.subplots(1, len(parameters), figsize=(3.3 * len(parameters), 2.9),
+                                 squeeze=False, constrained_layout=True, sharey=True)
+    else:
+        fig = np.ravel(axes)[0].figure
+    for ax, p in zip(np.ravel(axes), parameters):
+        s = summary.xs(p, level="parameter").sort_index()
+        v = s.index.to_numpy(dtype=float)
+        med = s[f"{metric}_median"].to_numpy()
+        ax.errorbar(v, med, yerr=[med - s[f"{metric}_min"].to_numpy(),
+                                  s[f"{metric}_max"].to_numpy() - med],
+                    fmt="o-", color="C0", ms=4, capsize=2)
+        if p in paper:
+            ax.axvline(paper[p], color="C3", ls=":", label=f"paper: {paper[p]:g}")
+            ax.legend(fontsize=8)
+        ax.set_yscale("log")
+        ax.set_xlabel(p)
+        ax.set_title(f"sweep of {p}", fontsize=9)
+    np.ravel(axes)[0].set_ylabel("test MSE (m$^2$)" if metric == "mse" else f"test {metric}")
+    return fig
+
+
+def plot_variants_on_matrix(n: Any, variants: Iterable[str] = tuple(ADAPTOSWELLIGAUSS_VARIANTS),
+                            shown_index: int = 40,
+                            labels: Optional[Mapping[str, str]] = None) -> Any:
+    """What each coded variant computes on a net-input matrix ``n`` (neurons x samples).
+
+    Top row: output against net input for every element, the paper's formula
+    in grey. Bottom: the index variant's output against the element's linear
+    index (column-major, 1-based) for the first ``shown_index`` elements,
+    beside the formula's output for the same elements. ``labels`` maps
+    variant names to panel titles.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    n = finite_array(n, "n", ndim=2)
+    names = list(variants)
+    formula = AdaptoSwelliGauss()
+    x = np.linspace(n.min(), n.max(), 801)
+    fig = plt.figure(figsize=(3.0 * len(names), 5.6), constrained_layout=True)
+    grid = fig.add_gridspec(2, len(names))
+    flat = n.ravel(order="F")
+    for k, name in enumerate(names):
+        ax = fig.add_subplot(grid[0, k])
+        f = get_activation(name)
+        a = f.forward(n, derivative=False)[0].ravel(order="F")
+        _plot_branches(ax, formula, x, formula.alpha, color="0.6", lw=1)
+        ax.plot(flat, a, ".", ms=1.5, color="C0")
+        if getattr(f, "threshold", None) == "median":  # median(median(n)): neurons, then samples
+            ax.axvline(float(np.median(np.median(n, axis=0))), color="C3", ls=":", lw=1)
+        ax.set_title((labels or {}).get(name, name), fontsize=9)
+        ax.set_xlabel("net input", fontsize=8)
+        ax.tick_params(labelsize=8)
+    ax = fig.add_subplot(grid[1, :])
+    idx = np.arange(1, shown_index + 1)
+    index_variant = get_activation("adaptoswelligauss_index")
+    ax.plot(idx, index_variant.forward(n, derivative=False)[0].ravel(order="F")[:shown_index],
+            "o-", ms=3, label="adaptoswelligauss_index")
+    ax.plot(idx, formula.forward(n, derivative=False)[0].ravel(order="F")[:shown_index], "s",
+            ms=3, mfc="none", label="formula (value)")
+    ax.plot(idx, np.where(flat[:shown_index] <= formula.alpha, flat[:shown_index], 0.0), "x",
+            ms=4, color="C3", label="x if x <= alpha else 0")
+    ax.set_xlabel("linear index i of the element (column-major, 1-based)")
+    ax.set_ylabel("output")
+    ax.legend(fontsize=8, ncol=3)
+    return fig

@@ -1,0 +1,147 @@
+"""Chapter 3's experiments: what to compare when AdaptoSwelliGauss is taken apart.
+
+Paper, sections 3.2 (the function, its parts, its claimed properties) and 4.1
+(its hyperparameters); SPEC section 2. Every experiment runs on the one grid,
+:func:`uavstudy.prediction.run_grid`; this module says what goes into it:
+
+* :data:`ABLATION_PARTS` and :func:`ablation_parts`: each part alone, the
+  whole function, and the study's continuous variant;
+* :data:`CODED_VARIANTS`: the authors' coded variants, after the formula;
+* :func:`hyperparameter_sweeps`: one hyperparameter at a time around the
+  paper's values;
+* the noise experiment is ``run_grid(..., noise=[...])``, and for the
+  ``flight`` data ``reference=noise_free_flight(flight)``
+  (:func:`noise_free_flight`: the same routes flown without gusts and sensor
+  noise).
+"""
+from __future__ import annotations
+
+from typing import Any, Iterable, Mapping, Optional
+
+import numpy as np
+
+from .._checks import InputError, real
+from ..paper import ACTIVATION_HYPERPARAMETERS
+from .activations import ADAPTOSWELLIGAUSS_VARIANTS, AdaptoSwelliGauss
+from .activations import ContinuousAdaptoSwelliGauss, get_activation
+from .experiments import run_grid
+
+__all__ = ["ABLATION_PARTS", "CODED_VARIANTS", "ablation_parts", "hyperparameter_sweeps",
+           "noise_free_flight"]
+
+#: The ablation of section 3.2: each part alone, the whole, and the continuous variant.
+ABLATION_PARTS = ("swish", "elliott", "elliott_gauss", "adaptoswelligauss",
+                  "adaptoswelligauss_continuous")
+
+#: The authors' coded variants (SPEC section 2), after the paper's formula.
+CODED_VARIANTS = tuple(ADAPTOSWELLIGAUSS_VARIANTS)
+
+
+def ablation_parts(join: str = "offset") -> dict:
+    """The functions of the ablation, by name: :data:`ABLATION_PARTS` as instances.
+
+    Parameters
+    ----------
+    join : {'offset', 'scale'}
+        How the continuous variant meets swish at ``alpha``.
+
+    Examples
+    --------
+    >>> list(ablation_parts("scale"))[-1], ablation_parts("scale")[ABLATION_PARTS[-1]].join
+    ('adaptoswelligauss_continuous', 'scale')
+    """
+    parts = {name: get_activation(name) for name in ABLATION_PARTS}
+    parts["adaptoswelligauss_continuous"] = ContinuousAdaptoSwelliGauss(join=join)
+    return parts
+
+
+def hyperparameter_sweeps(trajectories: Any, grids: Mapping[str, Iterable[float]], *,
+                          axis: str = "x", seeds: Any = range(3),
+                          base: Optional[Mapping[str, float]] = None, **options: Any) -> Any:
+    """One-at-a-time sweeps of AdaptoSwelliGauss's hyperparameters (section 4.1).
+
+    Each value of each swept hyperparameter replaces the paper's value, the
+    others kept at ``base`` (default: the paper's 0.14, 0.5, 0.5, 0.25).
+
+    Parameters
+    ----------
+    trajectories : uavstudy.data.TrajectorySet or path
+    grids : dict
+        Hyperparameter name (``alpha``, ``beta``, ``scale``, ``shift``) -> values.
+    axis : {'x', 'y', 'z'}
+    seeds : range, list of int or text
+    base : dict, optional
+        The values of the hyperparameters not swept.
+    **options
+        As for :func:`uavstudy.prediction.run_grid` (``workers``, ``hidden``, ...).
+
+    Returns
+    -------
+    pandas.DataFrame
+        As :func:`~uavstudy.prediction.run_grid` (no baseline), plus
+        ``parameter`` and ``value``; the ``activation`` column reads e.g.
+        ``'alpha=0.14'``.
+    """
+    names = tuple(ACTIVATION_HYPERPARAMETERS)
+    base = dict(ACTIVATION_HYPERPARAMETERS if base is None else base)
+    bad = sorted(set(base) - set(names)) + sorted(set(grids) - set(names))
+    if bad:
+        raise InputError(f"unknown hyperparameter(s) {', '.join(bad)}; valid: {', '.join(names)}")
+    if not grids:
+        raise InputError("grids must hold at least one hyperparameter with values")
+    labelled: dict = {}
+    what: dict = {}
+    for parameter, values in grids.items():
+        values = [real(v, f"each {parameter} value") for v in values]
+        if not values:
+            raise InputError(f"the sweep of {parameter} has no values")
+        for v in values:
+            label = f"{parameter}={v:g}"
+            setting: dict[str, Any] = {**base, parameter: v}
+            labelled[label] = AdaptoSwelliGauss(**setting)
+            what[label] = (parameter, v)
+    df = run_grid(trajectories, axes=(axis,), activations=labelled, seeds=seeds, baseline=False,
+                  **options)
+    df["parameter"] = df["activation"].map(lambda s: what[s][0])
+    df["value"] = df["activation"].map(lambda s: what[s][1])
+    return df
+
+
+def noise_free_flight(flight: Any) -> Any:
+    """The routes of a ``flight`` set flown again without wind gusts and sensor noise.
+
+    SPEC section 1: the ``flight`` positions carry the gusts and the sensor
+    noise on top of what the waypoints determine; this is that deterministic
+    part, the clean reference of the noise experiment
+    (``run_grid(flight, reference=noise_free_flight(flight))``). Regenerated
+    from the set's metadata (seed, ranges, flight parameters) with
+    ``wind_gust = 0`` and ``sensor_noise = 0``; the waypoints are checked to be
+    the same.
+
+    Parameters
+    ----------
+    flight : uavstudy.data.TrajectorySet or path
+        Made by ``generate_swarm(..., generator="flight")``.
+
+    Returns
+    -------
+    uavstudy.data.TrajectorySet
+    """
+    from ..data import generate_swarm
+    from .network import as_prediction_set
+
+    flight = as_prediction_set(flight, "flight")
+    meta = dict(flight.metadata or {})
+    if meta.get("generator") != "flight":
+        raise InputError(f"noise_free_flight needs a set made by the flight generator, got "
+                         f"generator {meta.get('generator')!r}")
+    params = {**meta.get("flight", {}), "wind_gust": 0.0, "sensor_noise": 0.0}
+    calm = generate_swarm(int(meta["n_uavs"]), seed=int(meta["seed"]), generator="flight",
+                          start_range=tuple(meta["start_range"]),
+                          destination_range=tuple(meta["destination_range"]),
+                          altitude_range=tuple(meta["altitude_range"]),
+                          time_points=tuple(meta["time_points"]),
+                          n_samples=int(meta["n_samples"]), **params)
+    if not np.array_equal(calm.waypoints, flight.waypoints):
+        raise InputError("the flight set's metadata does not reproduce its waypoints")
+    return calm
