@@ -20,6 +20,7 @@ dependencies:
   - ipykernel>=6.29,<8
   - pytest>=8,<10
   - nbval>=0.11,<0.12
+  - scikit-learn>=1.6,<2
   - pip
   - pip:
       - -e .

@@ -1,0 +1,104 @@
+"""FitnetRegressor: scikit-learn's conventions, cross_val_score, a Pipeline, and the checks of
+sklearn.utils.estimator_checks; the same network as fitnet + train_lm on the same split."""
+import numpy as np
+import pytest
+
+pytest.importorskip("sklearn")
+
+from sklearn.base import clone  # noqa: E402
+from sklearn.model_selection import KFold, cross_val_score  # noqa: E402
+from sklearn.pipeline import make_pipeline  # noqa: E402
+from sklearn.preprocessing import StandardScaler  # noqa: E402
+from sklearn.utils.estimator_checks import check_estimator  # noqa: E402
+
+from uavstudy.data import generate_swarm  # noqa: E402
+from uavstudy.prediction import (Activation, FitnetRegressor, fitnet, prediction_problem,  # noqa: E402
+                                 train_lm)
+
+
+@pytest.fixture(scope="module")
+def problem():
+    # x: every output varies, so R^2 means something for each (z's landing row is residue)
+    return prediction_problem(generate_swarm(80, seed=1), "x")
+
+
+def test_params_follow_the_conventions():
+    model = FitnetRegressor(hidden=4, activation="swish", epochs=20, rng=3)
+    params = model.get_params()
+    assert params == {"hidden": 4, "activation": "swish", "epochs": 20, "rng": 3,
+                      "validation_fraction": 0.15, "max_fail": 6, "min_grad": 1e-7,
+                      "fit_scaling": "train"}
+    assert model.set_params(hidden=6) is model and model.hidden == 6
+    copy = clone(model)
+    assert copy.get_params() == model.get_params() and copy is not model
+    assert not hasattr(model, "network_")
+
+
+def test_fit_is_fitnet_and_train_lm_on_the_held_out_split(problem):
+    x, t = problem
+    model = FitnetRegressor(hidden=3, epochs=15, rng=5).fit(x, t)
+    # the same thing by hand: a permutation, the validation share, then fitnet + trainlm
+    gen = np.random.default_rng(5)
+    perm = gen.permutation(80)
+    val, train = np.sort(perm[:12]), np.sort(perm[12:])
+    net = fitnet(x, t, hidden=3, train_index=train, rng=gen)
+    ref, rec = train_lm(net, x, t, (train, val, np.array([], int)), epochs=15)
+    np.testing.assert_array_equal(model.network_.parameters(), ref.parameters())
+    np.testing.assert_array_equal(model.predict(x), ref.predict(x))
+    assert np.isnan(model.record_.tperf).all() and model.record_.epochs == rec.epochs
+    assert model.n_features_in_ == 3 and model.n_outputs_ == 201
+    z, tz = prediction_problem(generate_swarm(40, seed=1), "z")  # constant columns are removed
+    fitted = FitnetRegressor(hidden=2, epochs=5, rng=0).fit(z, tz)
+    assert fitted.network_.input_keep.tolist() == [1] and np.all(fitted.predict(z)[:, 0] == 0)
+
+
+def test_cross_val_score_and_a_pipeline(problem):
+    x, t = problem
+    scores = cross_val_score(FitnetRegressor(hidden=3, epochs=40, rng=0), x, t,
+                             cv=KFold(3, shuffle=True, random_state=0))
+    assert scores.shape == (3,) and np.all(scores > 0.99)  # R^2 of a near-linear map
+    again = cross_val_score(FitnetRegressor(hidden=3, epochs=40, rng=0), x, t,
+                            cv=KFold(3, shuffle=True, random_state=0))
+    np.testing.assert_array_equal(scores, again)  # seeded: the same scores
+    pipe = make_pipeline(StandardScaler(), FitnetRegressor(hidden=3, epochs=40, rng=0))
+    pipe.fit(x, t[:, 100])
+    assert pipe.predict(x).shape == (80,) and pipe.score(x, t[:, 100]) > 0.99
+    assert pipe.named_steps["fitnetregressor"].network_.n_outputs == 1
+
+
+def test_a_custom_activation_fits_too(problem):
+    class Softsign(Activation):
+        def __call__(self, x):
+            return x / (1 + np.abs(x))
+
+        def derivative(self, x):
+            return 1 / (1 + np.abs(x)) ** 2
+
+    x, t = problem
+    model = FitnetRegressor(hidden=3, activation=Softsign(), epochs=30, rng=0).fit(x, t[:, 50])
+    assert model.network_.activation.name == "softsign" and model.score(x, t[:, 50]) > 0.9
+
+
+def test_bad_input_is_a_value_error_in_one_line(problem):
+    x, t = problem
+    for model, data, message in [
+        (FitnetRegressor(hidden=0), (x, t), "hidden must be"),
+        (FitnetRegressor(validation_fraction=1.5), (x, t), "validation_fraction must be"),
+        (FitnetRegressor(activation="nope"), (x, t), "unknown activation"),
+        (FitnetRegressor(), (x[:1], t[:1]), "1 sample"),
+        (FitnetRegressor(), (np.where(x > 0, np.nan, x), t), "NaN"),
+    ]:
+        with pytest.raises(ValueError, match=message) as err:
+            model.fit(*data)
+        assert "\n" not in str(err.value).strip()
+
+
+def test_sklearn_estimator_checks_pass():
+    # Every check of sklearn.utils.estimator_checks that applies (the Array API one is skipped
+    # unless SCIPY_ARRAY_API is set).
+    results = check_estimator(FitnetRegressor(hidden=3, epochs=30, rng=0), on_fail=None,
+                              on_skip=None)
+    failed = [(r["check_name"], str(r["exception"])[:200]) for r in results
+              if r["status"] == "failed"]
+    assert not failed
+    assert sum(r["status"] == "passed" for r in results) >= 45
