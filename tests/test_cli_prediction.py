@@ -1,12 +1,18 @@
-"""``uavstudy train`` and ``uavstudy compare``: output, formats, refusals."""
+"""``uavstudy train`` and ``uavstudy compare``: output, formats, the dialect, refusals."""
+import argparse
+import ast
 import json
+import re
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from uavstudy.cli import main
+from uavstudy.cli import prediction as cli_prediction
 from uavstudy.data import generate_swarm
+from uavstudy.prediction import INPUT_MODES, PAPER_ACTIVATIONS, Activation, Network
 
 
 @pytest.fixture(scope="module")
@@ -28,10 +34,14 @@ def test_train_json_on_every_format(capsys, data_files, fmt):
                                    "--activation", "tanh", "--hidden", "3", "--epochs", "5", "--json"])
     assert code == 0, err
     rec = json.loads(out)
-    assert set(rec["metrics"]) == {"mse", "rmse", "mae", "mape", "smape"}
-    assert {"epochs", "stop_reason", "seconds"} <= set(rec)
-    assert rec["epochs"] <= 5 and rec["split"] == {"train": 20, "val": 5, "test": 5}
-    assert rec["metrics"]["rmse"] == pytest.approx(np.sqrt(rec["metrics"]["mse"]))
+    assert list(rec)[0] == "schema_version"
+    assert {"test_mse_m2", "test_rmse_m", "test_mae_m", "test_mape_pct", "test_smape_pct"} <= set(rec)
+    assert {"n_epochs", "best_epoch", "stop_reason", "seconds", "n_test_terms"} <= set(rec)
+    assert rec["n_epochs"] <= 5
+    assert (rec["n_train_uavs"], rec["n_val_uavs"], rec["n_test_uavs"]) == (20, 5, 5)
+    assert rec["test_rmse_m"] == pytest.approx(np.sqrt(rec["test_mse_m2"]))
+    assert rec["n_test_terms"] == 5 * 201 and rec["n_mape_left_out"] == 5  # z(0) = 0
+    assert rec["activation_config"] == {"name": "tanh"} and rec["out"] is None
 
 
 def test_formats_give_the_same_result(capsys, data_files):
@@ -39,7 +49,8 @@ def test_formats_give_the_same_result(capsys, data_files):
     for fmt in ("npz", "csv", "mat"):
         _, out, _ = _run(capsys, ["train", "--data", str(data_files[fmt]), "--axis", "x", "--activation",
                                   "swish", "--hidden", "3", "--epochs", "4", "--seed", "1", "--json"])
-        results.append(json.loads(out)["metrics"])
+        rec = json.loads(out)
+        results.append({k: v for k, v in rec.items() if k.endswith(("_m2", "_m", "_pct"))})
     assert results[0] == results[1] == results[2]
 
 
@@ -57,34 +68,122 @@ def test_train_on_the_authors_dataset(capsys, authors_path):
     assert code == 0, err
     rec = json.loads(out)
     assert rec["n_parameters"] == 3276
-    assert rec["metrics"]["mse"] < 1e-5
+    assert rec["test_mse_m2"] < 1e-5
 
 
 def test_compare_writes_the_table(capsys, data_files, tmp_path):
     out_csv = tmp_path / "results.csv"
-    code, out, err = _run(capsys, ["compare", "--data", str(data_files["npz"]), "--seeds", "2",
+    code, out, err = _run(capsys, ["compare", "--data", str(data_files["npz"]), "--seeds", "0:2",
                                    "--axes", "z", "--activations", "tanh,relu", "--hidden", "2",
                                    "--epochs", "3", "--out", str(out_csv), "--json"])
     assert code == 0, err
     table = pd.read_csv(out_csv)
-    assert len(table) == 3 * 2 * 3 and json.loads(out)["rows"] == len(table)
+    rec = json.loads(out)
+    assert len(table) == 3 * 2 * 3 and rec["n_rows"] == len(table)
+    assert rec["seeds"] == [0, 1] and rec["activations"] == ["tanh", "relu"]
+    assert rec["n_trainings"] == 4 and rec["axes"] == ["z"] and rec["seconds"] > 0
     assert set(table["activation"]) == {"tanh", "relu", "linear"}
     assert (table["dataset"] == "swarm").all()
-    assert "training" in err  # the progress bar, on standard error
+    assert err == ""  # no progress bar: standard error is not a terminal here, and --json
     assert [p.name for p in tmp_path.iterdir()] == ["results.csv"]  # no temporary left behind
 
 
+@pytest.mark.parametrize("seeds, expected, warned", [("0:2", [0, 1], False), ("3,7", [3, 7], False),
+                                                     ("2", [0, 1], True)])
+def test_compare_seeds_range_list_or_the_old_count(capsys, data_files, tmp_path, seeds, expected,
+                                                   warned):
+    out_csv = tmp_path / "r.csv"
+    code, out, err = _run(capsys, ["compare", "--data", str(data_files["npz"]), "--seeds", seeds,
+                                   "--axes", "x", "--activations", "tanh", "--hidden", "2",
+                                   "--epochs", "2", "--out", str(out_csv), "--json"])
+    assert code == 0
+    assert sorted(pd.read_csv(out_csv)["seed"].unique()) == expected
+    assert json.loads(out)["seeds"] == expected
+    if warned:  # one deprecation line: a bare integer keeps its old meaning, a count
+        assert err == "uavstudy: --seeds 2 (a count) is deprecated; use --seeds 0:2\n"
+    else:
+        assert err == ""
+
+
+def test_train_out_keeps_the_network(capsys, data_files, tmp_path):
+    net_file = tmp_path / "net.npz"
+    code, out, err = _run(capsys, ["train", "--data", str(data_files["npz"]), "--axis", "x",
+                                   "--activation", "swish", "--hidden", "3", "--epochs", "6",
+                                   "--seed", "2", "--out", str(net_file), "--json"])
+    assert code == 0, err
+    rec = json.loads(out)
+    net = Network.load(net_file)
+    assert rec["out"] == str(net_file) and net.metadata["seed"] == 2 and net.hidden == 3
+    from uavstudy.prediction import prediction_problem, regression_metrics, train_axis
+
+    run = train_axis(data_files["npz"], "x", "swish", seed=2, hidden=3, epochs=6)
+    x, t = prediction_problem(data_files["npz"], "x")
+    np.testing.assert_array_equal(net.predict(x), run.network.predict(x))
+    te = run.split[2]
+    assert rec["test_mse_m2"] == regression_metrics(t[te], net.predict(x[te]))["mse"]
+    # the old spelling --save still works, with one deprecation line
+    code, _, err = _run(capsys, ["train", "--data", str(data_files["npz"]), "--axis", "x",
+                                 "--activation", "swish", "--hidden", "3", "--epochs", "6",
+                                 "--seed", "2", "--save", str(tmp_path / "old.npz"), "--json"])
+    assert code == 0 and err == "uavstudy: --save is deprecated; use --out\n"
+    assert (tmp_path / "old.npz").read_bytes() == net_file.read_bytes()
+
+
+def test_the_python_entry_points_take_an_instance(capsys, data_files, tmp_path):
+    class MyTanh(Activation):
+        def __call__(self, x):
+            return np.tanh(x)
+
+        def derivative(self, x):
+            return 1 - np.tanh(x) ** 2
+
+    args = argparse.Namespace(data=str(data_files["npz"]), axis="z", activation=MyTanh(),
+                              hidden=3, epochs=4, inputs="axis", split=(0.7, 0.15, 0.15), seed=0,
+                              out=None, json=True, command="train")
+    assert cli_prediction._train(args) == 0
+    mine = json.loads(capsys.readouterr().out)
+    assert mine["activation"] == "my_tanh"
+    code, out, _ = _run(capsys, ["train", "--data", str(data_files["npz"]), "--axis", "z",
+                                 "--activation", "tanh", "--hidden", "3", "--epochs", "4",
+                                 "--json"])
+    ours = json.loads(out)
+    assert mine["test_mse_m2"] == ours["test_mse_m2"]
+    args = argparse.Namespace(data=str(data_files["npz"]), axes=["z"], activations=[MyTanh()],
+                              seeds=[0], hidden=2, epochs=2, inputs="axis",
+                              split=(0.7, 0.15, 0.15), workers=1, out=str(tmp_path / "r.csv"),
+                              json=True, progress=False, command="compare")
+    assert cli_prediction._compare(args) == 0
+    assert set(pd.read_csv(tmp_path / "r.csv")["activation"]) == {"my_tanh", "linear"}
+
+
+def test_help_lists_the_paper_eight_and_imports_nothing_heavy():
+    assert cli_prediction._PAPER_EIGHT == PAPER_ACTIVATIONS
+    assert cli_prediction._INPUT_MODES == INPUT_MODES
+    # uavstudy --help builds every parser: this module's top level and register() import only
+    # argparse, typing and the shared dialect.
+    tree = ast.parse(Path(cli_prediction.__file__).read_text())
+    top = [n for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
+    names = {(n.module or "") if isinstance(n, ast.ImportFrom) else n.names[0].name for n in top}
+    assert names <= {"__future__", "argparse", "typing", "_common"}, names
+    register = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "register")
+    assert not [n for n in ast.walk(register) if isinstance(n, (ast.Import, ast.ImportFrom))]
+
+
 BAD_ARGUMENTS = [  # refused by the parser
-    (["--axis", "x", "--activation", "softsign"], "invalid choice"),
     (["--axis", "w", "--activation", "tanh"], "invalid choice"),
     (["--axis", "x", "--activation", "tanh", "--split", "0.7,0.3"], "three numbers"),
     (["--axis", "x", "--activation", "tanh", "--hidden", "many"], "expected an integer"),
 ]
-BAD_TRAIN = [  # refused by the package's validation
-    (["--axis", "x", "--activation", "tanh", "--hidden", "0"], "hidden"),
-    (["--axis", "x", "--activation", "tanh", "--epochs", "0"], "epochs"),
-    (["--axis", "x", "--activation", "tanh", "--split", "0.9,0.1,0"], "test set empty"),
-    (["--axis", "x", "--activation", "tanh", "--seed", "-1"], "seed"),
+BAD_TRAIN = [  # refused by the package's validation, naming the flag the user typed
+    (["--axis", "x", "--activation", "softsign"], "unknown --activation 'softsign'; valid: sigmoid"),
+    (["--axis", "x", "--activation", "tanh", "--hidden", "0"], "--hidden must be"),
+    (["--axis", "x", "--activation", "tanh", "--epochs", "0"], "--epochs must be"),
+    (["--axis", "x", "--activation", "tanh", "--split", "0.9,0.1,0"], "--split: the split"),
+    (["--axis", "x", "--activation", "tanh", "--seed", "-1"], "--seed must be"),
+    (["--axis", "x", "--activation", "tanh", "--hidden", "100000"],
+     r"--hidden = 100000 needs about .* GiB .* --hidden <= \d+ fits"),
+    (["--axis", "x", "--activation", "tanh", "--out", "/no/such/folder/net.npz"],
+     "--out: output folder"),
 ]
 
 
@@ -92,7 +191,8 @@ BAD_TRAIN = [  # refused by the package's validation
 def test_train_refuses_bad_input(capsys, data_files, args, message):
     code, out, err = _run(capsys, ["train", "--data", str(data_files["npz"]), *args])
     assert code == 2 and out == ""
-    assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert re.search(message, err) and len(err.strip().splitlines()) == 1
+    assert "Traceback" not in err
 
 
 def _run_exit(capsys, argv):
@@ -126,10 +226,16 @@ def test_bad_data_files(capsys, tmp_path, data_files):
 def test_compare_writes_nothing_on_bad_input(capsys, data_files, tmp_path):
     good = tmp_path / "results.csv"
     good.write_text("keep me\n")
-    for extra in (["--split", "1,0,0"], ["--hidden", "0"], ["--seeds", "0"]):
+    for extra in (["--split", "1,0,0"], ["--hidden", "0"], ["--activations", "tanh,nope"],
+                  ["--workers", "0"], ["--hidden", "5000", "--workers", "2"]):
         code, _, err = _run(capsys, ["compare", "--data", str(data_files["npz"]), "--out", str(good),
                                      "--axes", "z", "--activations", "tanh", "--epochs", "2", *extra])
-        assert code == 2 and len(err.strip().splitlines()) == 1
+        assert code == 2 and len(err.strip().splitlines()) == 1, err
+        assert good.read_text() == "keep me\n"
+    for extra in (["--seeds", "0"], ["--seeds", "5:2"]):  # refused by the parser, in one line
+        code, _, err = _run_exit(capsys, ["compare", "--data", str(data_files["npz"]), "--out",
+                                          str(good), *extra])
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "--seeds" in err
         assert good.read_text() == "keep me\n"
     code, _, err = _run(capsys, ["compare", "--data", str(data_files["npz"]),
                                  "--out", str(tmp_path / "no" / "r.csv")])
@@ -139,7 +245,7 @@ def test_compare_writes_nothing_on_bad_input(capsys, data_files, tmp_path):
 
 @pytest.mark.parametrize("command, options", [
     ("train", ["--data", "--axis", "--activation", "--hidden", "--epochs", "--seed", "--inputs",
-               "--split", "--json"]),
+               "--split", "--out", "--json"]),
     ("compare", ["--data", "--seeds", "--out", "--axes", "--activations", "--hidden", "--epochs",
                  "--inputs", "--split", "--workers", "--no-progress", "--json"]),
 ])
