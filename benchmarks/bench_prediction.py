@@ -8,6 +8,11 @@ Baseline: the dense reference step of Levenberg-Marquardt, the explicit Jacobian
 (70,350 x 3,276 for 350 samples) and ``solve(J'J + mu I, J'e)``, which is what a
 straightforward trainlm does every epoch. Both are measured on one BLAS thread.
 
+The grid's own cost: run_grid is a list of pure cells, prediction_cell(params, seed);
+its overhead per cell is measured against calling train_axis directly on the same
+cells (short trainings, so that the overhead shows), and the cost of sending one
+cell's parameters (the trajectory set included) to a worker process, by pickling.
+
 Run: ``python benchmarks/bench_prediction.py [--dense-samples N] [--chapter]``.
 ``--dense-samples`` measures the dense step on fewer samples (default: all 350; the dense
 step needs about 4 GB then). ``--chapter`` also executes chapter 2 with its defaults into a
@@ -16,6 +21,7 @@ temporary folder (the record is untouched).
 from __future__ import annotations
 
 import argparse
+import pickle
 import tempfile
 import time
 from pathlib import Path
@@ -24,7 +30,8 @@ import numpy as np
 
 from _timing import best_of
 from uavstudy.data import load_trajectories
-from uavstudy.prediction import dense_lm_step, dividerand, fitnet, jacobian, lm_step, prediction_problem, train_lm
+from uavstudy.prediction import (dense_lm_step, dividerand, fitnet, jacobian, lm_step,
+                                 prediction_problem, run_grid, train_axis, train_lm)
 from uavstudy.prediction._blas import single_threaded_blas
 from uavstudy.prediction.levenberg_marquardt import _Normal, _Problem
 
@@ -92,6 +99,29 @@ def main(argv=None):
           f"target < 1 s: {'met' if train_s < 1 else 'MISSED'}")
     print(f"fast vs dense step, relative difference {agree:.1e}")
 
+    # The grid's overhead per cell against calling train_axis directly, best of three.
+    acts, seeds, short = ("tanh", "swish", "elliott"), range(3), 20
+
+    def direct():
+        for act in acts:
+            for seed in seeds:
+                train_axis(swarm, "x", act, seed=seed, epochs=short)
+
+    def grid():
+        run_grid(swarm, axes=["x"], activations=acts, seeds=seeds, epochs=short, baseline=False)
+
+    n_cells = len(acts) * len(seeds)
+    direct_s, grid_s = best_of(direct, 3), best_of(grid, 3)
+    params = {"data": swarm, "axis": "x", "activation": "tanh", "epochs": short}
+    send_s = best_of(lambda: pickle.loads(pickle.dumps(params)), 20)
+    print()
+    print(f"grid of {n_cells} cells ({short} epochs each)   seconds    ratio")
+    print(f"train_axis called directly (baseline)  {direct_s:12.4f}     1.00")
+    print(f"run_grid, workers=1                    {grid_s:12.4f}     {grid_s / direct_s:.2f}   "
+          f"({1e3 * (grid_s - direct_s) / n_cells:+.1f} ms per cell)")
+    print(f"one cell's parameters to a worker      {send_s:12.6f}   {send_s / (direct_s / n_cells):.2e}"
+          "   (pickle and unpickle, per cell)")
+
     if args.chapter:
         from uavstudy.book import reproduce
 
@@ -100,7 +130,8 @@ def main(argv=None):
         authors = ROOT.parent / "shared" / "data" / "authors" / "Data_generate_30_12_24.mat"
         with tempfile.TemporaryDirectory() as out:
             started = time.perf_counter()
-            reproduce(params={"seeds": 5, "authors_path": str(authors)}, out=f"{out}/run",
+            reproduce(params={"seeds": list(range(5)), "authors_path": str(authors)},
+                      out=f"{out}/run",
                       only=["02_activation_comparison"], log=lambda *_: None)
             chapter = time.perf_counter() - started
         print(f"chapter 2 with its defaults{' (+ authors)' if authors.is_file() else ''}   {chapter:9.1f}   {chapter / train_s:.0f}x one training   "

@@ -132,7 +132,6 @@ def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201,
     shown = min(n_outputs, shown_outputs)
     top = shown // 2
     out_idx = list(range(top)) + list(range(n_outputs - (shown - top), n_outputs))
-    layers = [list(range(n_inputs)), list(range(hidden)), out_idx]
     xs = (0.0, 1.0, 2.0)
 
     def ys(n: int, gap_at: Optional[int] = None) -> np.ndarray:
