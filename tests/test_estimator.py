@@ -1,7 +1,25 @@
 """FitnetRegressor: scikit-learn's conventions, cross_val_score, a Pipeline, and the checks of
 sklearn.utils.estimator_checks; the same network as fitnet + train_lm on the same split."""
+import subprocess
+import sys
+
 import numpy as np
 import pytest
+
+from uavstudy.data import generate_swarm
+from uavstudy.prediction import Activation, fitnet, prediction_problem, train_lm
+
+
+def test_without_scikit_learn_the_package_imports_and_the_estimator_says_what_to_install():
+    code = ("import sys; sys.modules['sklearn'] = None\n"
+            "import uavstudy.prediction as p\n"
+            "assert 'FitnetRegressor' in dir(p) and 'FitnetRegressor' not in p.__all__\n"
+            "try:\n    p.FitnetRegressor\nexcept ImportError as e:\n    print(e)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == ("FitnetRegressor needs scikit-learn: pip install "
+                                  "'uavstudy[sklearn]'")
+
 
 pytest.importorskip("sklearn")
 
@@ -11,9 +29,7 @@ from sklearn.pipeline import make_pipeline  # noqa: E402
 from sklearn.preprocessing import StandardScaler  # noqa: E402
 from sklearn.utils.estimator_checks import check_estimator  # noqa: E402
 
-from uavstudy.data import generate_swarm  # noqa: E402
-from uavstudy.prediction import (Activation, FitnetRegressor, fitnet, prediction_problem,  # noqa: E402
-                                 train_lm)
+from uavstudy.prediction import FitnetRegressor  # noqa: E402
 
 
 @pytest.fixture(scope="module")

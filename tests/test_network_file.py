@@ -94,7 +94,7 @@ def test_a_custom_activation_round_trips_once_registered(tmp_path, swarm, clean_
     with pytest.raises(InputError, match="not registered in this session") as err:
         Network.load(path)
     assert "\n" not in str(err.value) and "register_activation" in str(err.value)
-    register_activation("softsign", Softsign)
+    register_activation("softsign_a", Softsign)  # any registered name: the class is what counts
     back = Network.load(path)
     assert back.activation == Softsign(a=2.0)
     np.testing.assert_array_equal(back.predict(x), net.predict(x))

@@ -15,9 +15,9 @@ The modules, one concept each:
 * :mod:`~uavstudy.prediction.shape`: shape measures of an activation;
 * :mod:`~uavstudy.prediction.ablation_experiments`: chapter 3's comparisons;
 * :mod:`~uavstudy.prediction.plots`: the figures;
-* :mod:`~uavstudy.prediction.estimator`: :class:`FitnetRegressor`, the
-  network as a scikit-learn estimator (loaded on first use; needs the
-  ``sklearn`` extra).
+* :mod:`~uavstudy.prediction.estimator`: ``FitnetRegressor``, the network as
+  a scikit-learn estimator, also ``uavstudy.prediction.FitnetRegressor``
+  (loaded on first use, so not in ``__all__``; needs the ``sklearn`` extra).
 """
 from typing import Any
 
@@ -72,7 +72,6 @@ __all__ = [
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "Activation",
     "CLEAN_TEST",
-    "FitnetRegressor",
     "INPUT_MODES",
     "METRICS",
     "MapMinMax",
@@ -115,6 +114,10 @@ __all__ = [
     "train_lm",
     "training_memory",
 ]
+
+
+def __dir__() -> list:
+    return sorted([*globals(), "FitnetRegressor"])
 
 
 def __getattr__(name: str) -> Any:
