@@ -14,7 +14,7 @@ from uavstudy.prediction import activations as registry
 from uavstudy.prediction.network_file import FORMAT_VERSION
 
 
-class Softsign(Activation):
+class ScaledSoftsign(Activation):
     def __init__(self, a=1.0):
         self.a = a
 
@@ -89,14 +89,14 @@ def test_same_network_same_bytes_and_no_temporary_left(tmp_path, swarm):
 
 def test_a_custom_activation_round_trips_once_registered(tmp_path, swarm, clean_registry):
     x, t = prediction_problem(swarm, "x")
-    net = fitnet(x, t, hidden=3, activation=Softsign(a=2.0), rng=0)
+    net = fitnet(x, t, hidden=3, activation=ScaledSoftsign(a=2.0), rng=0)
     path = net.save(tmp_path / "soft.npz")
     with pytest.raises(InputError, match="not registered in this session") as err:
         Network.load(path)
     assert "\n" not in str(err.value) and "register_activation" in str(err.value)
-    register_activation("softsign_a", Softsign)  # any registered name: the class is what counts
+    register_activation("softsign_a", ScaledSoftsign)  # any name: the class is what counts
     back = Network.load(path)
-    assert back.activation == Softsign(a=2.0)
+    assert back.activation == ScaledSoftsign(a=2.0)
     np.testing.assert_array_equal(back.predict(x), net.predict(x))
 
 
