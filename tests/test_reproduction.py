@@ -1,14 +1,18 @@
-"""The verdict rules of the reproduction summary."""
+"""The verdict policy: one rule per kind of claim, a second reading, and the table it writes."""
 import math
 
+import numpy as np
+import pandas as pd
 import pytest
 
 from uavstudy import InputError
-from uavstudy.reproduction import (VERDICTS, agrees, claim, claims_table, decades, verdict,
-                                   verdict_counts)
+from uavstudy.reproduction import (POLICY, VERDICT_COLUMNS, VERDICTS, Claim, agrees,
+                                   comparison_verdict, decades, percentile_of, policy_table,
+                                   ranking_verdict, spearman_interval, value_verdict, verdict,
+                                   verdict_counts, verdict_table, write_verdicts)
 
 
-@pytest.mark.parametrize("ours, paper, kind, expected", [
+@pytest.mark.parametrize("ours, paper, measure, expected", [
     (1.0e-10, 1.0e-9, "mse", True),      # exactly one decade: agrees
     (0.99e-10, 1.0e-9, "mse", False),    # just past it
     (5e-9, 1e-9, "mse", True),
@@ -18,24 +22,107 @@ from uavstudy.reproduction import (VERDICTS, agrees, claim, claims_table, decade
     (7e-5, 0.16, "percent", False),
     (236, 262, "count", True),           # -9.9 %
     (235, 262, "count", False),          # -10.3 %
+    (6, 7, "count", False),              # below 10, a count must match exactly
     (0, 0, "count", True),
     (None, 1.0, "mse", None),
     (float("nan"), 1.0, "count", None),
 ])
-def test_agreement_rules(ours, paper, kind, expected):
-    assert agrees(ours, paper, kind) is expected
+def test_agreement_tolerances(ours, paper, measure, expected):
+    assert agrees(ours, paper, measure) is expected
 
 
-def test_verdict_words_and_counts():
+def test_value_rule_needs_the_range_and_the_median():
+    # inside the range but the median is 3 decades off: not reproduced; the median alone agrees not
+    v = value_verdict(1e-9, [1e-13, 1e-12, 1e-12, 1e-6, 1e-5], "mse")
+    assert v["in_range"] and not v["median_agrees"]
+    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "not reproduced")
+    # the median agrees, but every seed lies above the paper's value: only the second reading passes
+    v = value_verdict(1.0e-9, [3e-9, 4e-9, 5e-9, 6e-9, 7e-9], "mse")
+    assert v["median_agrees"] and not v["in_range"]
+    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "reproduced")
+    v = value_verdict(7, [6, 7, 7, 8, 9] * 4, "count")
+    assert v["verdict"] == "reproduced" and v["n"] == 20
+    assert v["p5"] == 6 and v["p95"] == 9 and v["median"] == 7
+
+
+def test_value_rule_with_one_value_is_the_tolerance():
+    assert value_verdict(262, 252, "count")["verdict"] == "not reproduced"  # 252 is not 262's range
+    assert value_verdict(262, 262, "count")["verdict"] == "reproduced"
+    assert value_verdict(262, [np.nan], "count")["verdict"] == "not determinable"
+
+
+def test_percentile_places_the_paper_in_ours():
+    assert percentile_of(7, [6, 7, 8, 9]) == 37.5
+    assert percentile_of(0, [1, 2]) == 0.0 and percentile_of(3, [1, 2]) == 100.0
+    assert math.isnan(percentile_of(1, [np.nan]))
+
+
+def test_comparison_rule_is_paired_and_needs_a_majority():
+    a = np.array([1.0, 1, 1, 1, 9])
+    b = np.array([2.0, 2, 2, 2, 2])
+    v = comparison_verdict(a, b)
+    assert v["share_better"] == 0.8 and v["verdict"] == "reproduced"
+    v = comparison_verdict(np.array([1.0, 1, 1, 9, 9]), b)
+    assert v["share_better"] == 0.6
+    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "reproduced")
+    assert comparison_verdict([3.0], [2.0], better="higher")["verdict"] == "reproduced"
+    with pytest.raises(InputError, match="same length"):
+        comparison_verdict([1, 2], [1])
+    with pytest.raises(InputError, match="majority"):
+        comparison_verdict([1], [2], majority=0.4)
+
+
+def test_ranking_and_property_rules():
+    assert ranking_verdict(["relu", "swish", "elliott"], ("elliott", "relu", "swish")) == "reproduced"
+    assert ranking_verdict(["relu", "swish", "maxout"], ("elliott", "relu", "swish")) == "not reproduced"
     assert [verdict(True), verdict(False), verdict(None)] == list(VERDICTS)
-    table = claims_table([
-        claim("4.1", "a", 1, 1, True, "same"),
-        claim("4.1", "b", 1, 9, False, "differs"),
-        claim("4.2", "c", 1, None, None, "unknown"),
-        claim("4.2", "d", 2, 2, True, "same"),
-    ])
-    assert list(table.index) == [1, 2, 3, 4]
-    assert verdict_counts(table).to_dict() == {"reproduced": 2, "not reproduced": 1, "not determinable": 1}
+
+
+def test_spearman_interval_covers_a_perfect_and_a_reversed_ranking():
+    paper = pd.Series([1.0, 2.0, 3.0, 4.0], index=list("abcd"))
+    rows = np.tile([1.0, 2.0, 3.0, 4.0], (6, 1)) + np.random.default_rng(0).normal(0, 0.1, (6, 4))
+    same = spearman_interval(pd.DataFrame(rows, columns=list("abcd")), paper, n_boot=200)
+    assert same["rho"] == pytest.approx(1.0) and same["low"] > 0.5
+    rev = spearman_interval(pd.DataFrame(rows[:, ::-1], columns=list("abcd")), paper, n_boot=200)
+    assert rev["rho"] == pytest.approx(-1.0) and rev["high"] < 0
+    with pytest.raises(InputError, match="no column"):
+        spearman_interval(pd.DataFrame(rows[:, :3], columns=list("abc")), paper)
+
+
+def _claim(i, v="reproduced"):
+    return Claim(id=f"4.2-{i}", section="4.2", claim=f"c{i}", kind="value", paper="1", ours="1",
+                 verdict=v, alternative_verdict=v, alternative_reading="-", rule="value",
+                 evidence="chapter 4")
+
+
+def test_verdict_table_and_file(tmp_path):
+    table = verdict_table([_claim(1), _claim(2, "not reproduced"), _claim(3, "not determinable")])
+    assert list(table.columns) == list(VERDICT_COLUMNS)
+    assert verdict_counts(table).to_dict() == {"reproduced": 1, "not reproduced": 1,
+                                               "not determinable": 1}
+    path = tmp_path / "verdicts.csv"
+    write_verdicts(table, path)
+    back = pd.read_csv(path, keep_default_na=False)
+    assert back["verdict"].tolist() == table["verdict"].tolist()
+    with pytest.raises(InputError, match="unique"):
+        verdict_table([_claim(1), _claim(1)])
+    with pytest.raises(InputError, match="lacks column"):
+        write_verdicts(table.drop(columns="rule"), tmp_path / "x.csv")
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_claims_are_checked():
+    with pytest.raises(InputError, match="claim needs"):
+        Claim(id="1", section="1", claim="", kind="value", paper="", ours="", verdict="reproduced",
+              alternative_verdict="reproduced", alternative_reading="", rule="", evidence="")
+    with pytest.raises(InputError, match="unknown verdict"):
+        _claim(1, "maybe")
+
+
+def test_policy_is_stated_for_every_kind():
+    table = policy_table()
+    assert set(table.index) == set(POLICY) == {"value", "comparison", "ranking", "property"}
+    assert table.notna().all().all()
 
 
 def test_decades_and_refusals():
@@ -43,7 +130,5 @@ def test_decades_and_refusals():
     assert math.isclose(decades(2.0, 2.0), 0.0)
     with pytest.raises(InputError, match="ours"):
         decades(0.0, 1.0)
-    with pytest.raises(InputError, match="unknown kind"):
+    with pytest.raises(InputError, match="unknown measure"):
         agrees(1, 1, "ratio")
-    with pytest.raises(InputError, match="claim needs"):
-        claim("1", "", 1, 1, True, "")
