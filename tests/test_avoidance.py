@@ -100,8 +100,18 @@ def test_padding_window_clips_and_keeps_the_ends():
 def test_apply_padding_away_moves_along_the_line():
     p = np.zeros((2, 21, 3))
     p[1, :, 0] = 0.6
-    apply_padding(p, 0, 1, 10, padding_array(0.5, 0.5, 5), 5, direction="away")
+    changed = apply_padding(p, 0, 1, 10, direction="away", height=1.5, k=5)
+    assert changed.tolist() == list(range(5, 16))
     assert p[0, 10, 0] == pytest.approx(-1.5) and np.all(p[0, :, 1:] == 0)
+    np.testing.assert_allclose(-p[0, 5:16, 0], padding_array(0.5, 0.5, 5))
+
+
+def test_apply_padding_z_adds_the_padding_array_to_the_altitude():
+    p = np.zeros((2, 21, 3))
+    apply_padding(p, 1, 0, 3, "triangle", "z", height=1.5, k=5)
+    samples, idx = padding_window(3, 21, 5)
+    np.testing.assert_array_equal(p[1, samples, 2], padding_array(0.5, 0.5, 5)[idx])
+    assert np.count_nonzero(p) == np.count_nonzero(padding_array(0.5, 0.5, 5)[idx])
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -184,6 +194,16 @@ def test_path_lengths():
     assert path_lengths(p).tolist() == [7.0]
 
 
+def test_path_lengths_takes_every_input_type(tmp_path):
+    swarm = _dense_swarm(5, 2)
+    path = swarm.save(tmp_path / "s.npz")
+    direct = np.linalg.norm(np.diff(swarm.positions, axis=1), axis=-1).sum(axis=1)
+    for data in (swarm, path, str(path), swarm.positions):
+        np.testing.assert_allclose(path_lengths(data), direct, rtol=1e-12)
+    with pytest.raises(InputError, match="data must be"):
+        path_lengths(np.zeros((2, 3)))
+
+
 def test_input_is_not_changed():
     swarm = _dense_swarm(20, 1)
     before = swarm.positions.copy()
@@ -198,7 +218,9 @@ def test_input_is_not_changed():
     (dict(limit=0), "limit"),
     (dict(k=0), "k must"),
     (dict(mode="fast"), "mode"),
-    (dict(direction="down"), "direction"),
+    (dict(direction="down"), "unknown direction 'down'; valid: z, away"),
+    (dict(padding="smoothest"), "unknown padding 'smoothest'; valid: triangle"),
+    (dict(padding=3), "padding must be a registered name"),
     (dict(alignment="left"), "alignment"),
     (dict(budget=0), "budget"),
 ])

@@ -30,12 +30,19 @@ def test_modified_run(swarm):
     _check_batches(r)
     assert r.schedule.safe
     s = r.summary()
-    assert s["detection"]["pairs"] == r.detection.n_pairs > 0
-    assert s["verification"]["collisions"] == 0 and s["verification"]["delta"] == r.schedule.delta
+    assert s["detection"]["n_pairs"] == r.detection.n_pairs == len(s["detection"]["pairs"]) > 0
+    assert s["detection"]["pairs"] == r.detection.pairs.tolist()
+    assert s["detection"]["uavs"] == r.detection.uavs.tolist()
+    assert s["verification"]["n_pairs"] == 0 and s["verification"]["delay_s"] == r.schedule.delta
+    assert s["verification"]["takeoff_makespan_s"] == r.schedule.takeoff_makespan
     assert s["batching"]["sizes"] == r.batches.sizes
+    assert s["batching"]["n_batches"] == r.batches.n_batches == len(s["batching"]["sizes"])
+    # the avoidance's own list, and the list that was batched, each under its own name
+    assert s["avoidance"]["batching_list"] == r.avoidance.batching_list
+    assert s["batching"]["batched_uavs"] == r.batching_list
     inc = path_lengths(r.avoidance.positions) - path_lengths(swarm.positions)
     np.testing.assert_allclose(r.path_increase(), inc)
-    assert s["path_increase"]["max"] == pytest.approx(inc.max())
+    assert s["path_increase_m"]["max"] == pytest.approx(inc.max())
     after = r.after_avoidance()
     np.testing.assert_array_equal(after.positions, r.avoidance.positions)
     assert after.metadata["icdab"]["safe_distance"] == 0.5
@@ -69,11 +76,18 @@ def test_sweep(swarm):
     table = sweep_safe_distance(swarm, [0.5, 2.3], ground="absent")
     assert table.index.tolist() == [0.5, 2.3]
     one = run_icdab(swarm, 0.5, 2.3, ground="absent")
+    assert table.index.name == "safe_distance_m"
     row = table.loc[2.3]
-    assert row["remaining_pairs"] == one.avoidance.remaining.n_pairs
-    assert row["batches"] == one.batches.n_batches and row["largest_batch"] == one.batches.largest
-    assert row["delta"] == one.schedule.delta
+    assert row["n_remaining_pairs"] == one.avoidance.remaining.n_pairs
+    assert row["n_batches"] == one.batches.n_batches and row["largest_batch"] == one.batches.largest
+    assert row["n_listed_uavs"] == len(one.batching_list)
+    assert row["delay_s"] == one.schedule.delta
+    assert row["takeoff_makespan_s"] == one.schedule.takeoff_makespan
+    assert row["n_manipulations"] == one.avoidance.total_manipulations
     assert table.equals(sweep_safe_distance(swarm, [0.5, 2.3], ground="absent"))
+    quick = sweep_safe_distance(swarm, [0.5], verify=False)
+    assert "delay_s" not in quick.columns
+    assert quick.loc[0.5, "n_batches"] == table.loc[0.5, "n_batches"]
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -1,12 +1,13 @@
 """Chapter 4: ICDAB -- collision detection, avoidance and batching (paper section 3.3).
 
-The science imports without matplotlib; the figures are in :mod:`.plots`.
+The science imports without matplotlib; the figures are in :mod:`.plots`. The
+extension point is :mod:`.strategies`: a padding (the shape of a manoeuvre)
+and a direction (which way it moves), each a small class with one method,
+registered by name with :func:`register_padding` / :func:`register_direction`.
 """
 from .avoidance import AvoidanceResult
 from .avoidance import apply_padding
 from .avoidance import avoid_collisions
-from .avoidance import padding_array
-from .avoidance import padding_window
 from .avoidance import path_lengths
 from .batching import Batches
 from .batching import baseline_batches
@@ -29,13 +30,31 @@ from .schedule import collision_curve
 from .schedule import schedule_positions
 from .schedule import smallest_safe_delay
 from .schedule import verify_schedule
+from .strategies import AwayFromOther
+from .strategies import Direction
+from .strategies import Padding
+from .strategies import TrianglePadding
+from .strategies import VerticalLift
+from .strategies import direction_names
+from .strategies import get_direction
+from .strategies import get_padding
+from .strategies import padding_array
+from .strategies import padding_names
+from .strategies import padding_window
+from .strategies import register_direction
+from .strategies import register_padding
 
 __all__ = [
     "AvoidanceResult",
+    "AwayFromOther",
     "Batches",
     "CollisionReport",
+    "Direction",
     "ICDABResult",
+    "Padding",
     "ScheduleResult",
+    "TrianglePadding",
+    "VerticalLift",
     "apply_padding",
     "avoid_collisions",
     "baseline_batches",
@@ -46,13 +65,19 @@ __all__ = [
     "collision_curve",
     "conflict_graph",
     "detect_collisions",
+    "direction_names",
     "distance_threshold",
     "dsatur_batches",
+    "get_direction",
+    "get_padding",
     "greedy_batches",
     "icdab_batches",
     "padding_array",
+    "padding_names",
     "padding_window",
     "path_lengths",
+    "register_direction",
+    "register_padding",
     "run_icdab",
     "schedule_positions",
     "smallest_safe_delay",

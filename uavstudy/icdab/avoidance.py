@@ -1,12 +1,14 @@
 """Collision avoidance with a padding array, a tracking array and a batching list.
 
 Paper section 3.3.2; SPEC section 3. For a colliding pair (UAV1, UAV2) at
-sample ``w``, UAV1's path is lifted over samples ``w - k .. w + k`` by the
-*padding array*, a triangle that rises linearly from 0 to ``2R + safe
-distance`` and falls back to 0 (``2k + 1`` values). The *tracking array*
-counts every UAV's manipulations. After each change the changed UAV is
-checked again against all others, and the whole swarm is swept again until a
-pass changes nothing.
+sample ``w``, UAV1's path is changed by one *manoeuvre*: a padding (by default
+the paper's *padding array*, a triangle that rises linearly from 0 to ``2R +
+safe distance`` over ``w - k .. w`` and falls back to 0 over ``w .. w + k``)
+along a direction (by default straight up). Both are strategy objects
+(:mod:`.strategies`): ``padding=`` and ``direction=`` take a registered name
+or an instance. The *tracking array* counts every UAV's manipulations. After
+each change the changed UAV is checked again against all others, and the
+whole swarm is swept again until a pass changes nothing.
 
 * ``standard`` avoidance has no limit. It cannot end while a pair collides at
   a sample that no padding moves (the fixed take-off and landing samples):
@@ -28,107 +30,55 @@ The rules where the paper is silent (SPEC section 3):
 * ``direction='z'`` lifts UAV1 (the paper); ``direction='away'`` moves it along
   the 3-D unit vector from UAV2 to UAV1 at the collision sample (straight up
   where the two coincide).
+
+Collisions are checked at the samples (the paper's rule).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive, positive_int
+from ..data import TrajectorySet, as_positions, as_trajectories
+from .._display import SummaryDisplay
 from .detection import CollisionReport, _sq, detect_collisions, distance_threshold
+from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
+                         padding_array, padding_window, strategy_record)
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "ALIGNMENTS",
     "DIRECTIONS",
     "MODES",
     "AvoidanceResult",
+    "Trajectories",
     "apply_padding",
     "avoid_collisions",
+    "avoidance_memory",
     "padding_array",
     "padding_window",
     "path_lengths",
 ]
 
+#: What every function that takes trajectories accepts (see :func:`uavstudy.data.as_trajectories`).
+Trajectories = Union[TrajectorySet, str, Path, np.ndarray, Any]
+
 MODES = ("modified", "standard")
+#: The built-in directions (``uavstudy.icdab.direction_names()`` lists every registered one).
 DIRECTIONS = ("z", "away")
-ALIGNMENTS = ("centred", "as_coded")
 DEFAULT_BUDGET = 20_000
 
 
-def padding_array(collision_radius: float = 0.5, safe_distance: float = 0.5, k: int = 5) -> np.ndarray:
-    """The padding array: 0 up to ``2R + safe_distance`` and back, ``2k + 1`` values.
-
-    Paper section 3.3.2 ("incrementing uniformly from 0 to 2R + safe distance
-    and then uniformly decrementing back to 0"); the authors' code builds it
-    with ``linspace(0, 1.5, 6)`` and its mirror.
-
-    Parameters
-    ----------
-    collision_radius : float
-        ``R``, metres (> 0).
-    safe_distance : float
-        Extra distance between the collision spheres, metres (> 0).
-    k : int
-        Half-width of the window, samples (>= 1).
-
-    Returns
-    -------
-    numpy.ndarray, shape (2k + 1,)
-
-    Examples
-    --------
-    >>> padding_array(0.5, 0.5, 5).round(2).tolist()
-    [0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.2, 0.9, 0.6, 0.3, 0.0]
-    """
-    radius = positive(collision_radius, "collision_radius")
-    safe = positive(safe_distance, "safe_distance")
-    k = positive_int(k, "k")
-    rise = np.linspace(0.0, 2.0 * radius + safe, k + 1)
-    return np.concatenate([rise, rise[-2::-1]])
-
-
-def padding_window(sample: int, n_samples: int, k: int, alignment: str = "centred"):
-    """Samples a padding at ``sample`` changes, and which padding values they get.
-
-    Parameters
-    ----------
-    sample : int
-        Collision sample ``w``.
-    n_samples : int
-        Samples of the trajectory.
-    k : int
-        Half-width of the window.
-    alignment : {'centred', 'as_coded'}
-        See the module notes.
-
-    Returns
-    -------
-    (numpy.ndarray, numpy.ndarray)
-        Sample indices and the matching indices into the padding array.
-
-    Examples
-    --------
-    >>> s, v = padding_window(0, 201, 5)
-    >>> s.tolist(), v.tolist()
-    ([1, 2, 3, 4, 5], [6, 7, 8, 9, 10])
-    >>> s, v = padding_window(2, 201, 5, "as_coded")
-    >>> s.tolist()[:3], v.tolist()[:3]
-    ([0, 1, 2], [0, 1, 2])
-    """
-    alignment = choice(alignment, "alignment", ALIGNMENTS)
-    if alignment == "centred":
-        lo, hi = max(sample - k, 1), min(sample + k, n_samples - 2)
-        samples = np.arange(lo, hi + 1)
-        return samples, samples - sample + k
-    lo, hi = max(sample - k, 0), min(sample + k, n_samples - 1)
-    samples = np.arange(lo, hi + 1)
-    return samples, np.arange(samples.size)
-
-
-def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int, padding: np.ndarray,
-                  k: int, alignment: str = "centred", direction: str = "z") -> np.ndarray:
-    """Add the padding array to one UAV's path in place; return the samples changed.
+def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int,
+                  padding: str | Padding = "triangle", direction: str | Direction = "z", *,
+                  height: float, k: int = 5, times: np.ndarray | None = None,
+                  alignment: str = "centred") -> np.ndarray:
+    """Apply one manoeuvre to one UAV's path in place; return the samples changed.
 
     Parameters
     ----------
@@ -138,36 +88,87 @@ def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int, padd
         The UAV that moves (UAV1) and the one it avoids (UAV2).
     sample : int
         Collision sample.
-    padding : numpy.ndarray, shape (2k + 1,)
+    padding : str or Padding
+        A registered name (``'triangle'``, the paper's) or an instance.
+    direction : str or Direction
+        A registered name (``'z'``, the paper's; ``'away'``) or an instance.
+    height : float
+        ``2R + safe_distance``, metres.
     k : int
+        Half-width of the padding window, samples.
+    times : numpy.ndarray, optional
+        Sample times, seconds (for paddings that need them).
     alignment : {'centred', 'as_coded'}
-    direction : {'z', 'away'}
 
     Returns
     -------
     numpy.ndarray
         Sample indices that were changed.
+
+    Examples
+    --------
+    >>> p = np.zeros((2, 21, 3)); p[1, :, 0] = 0.6
+    >>> apply_padding(p, 0, 1, 10, direction="away", height=1.5).tolist()[:3]
+    [5, 6, 7]
+    >>> float(p[0, 10, 0])
+    -1.5
     """
-    samples, idx = padding_window(sample, positions.shape[1], k, alignment)
-    values = padding[idx]
-    if direction == "z":
-        positions[uav, samples, 2] += values
+    pad, way = get_padding(padding), get_direction(direction)
+    choice(alignment, "alignment", ALIGNMENTS)
+    return _manoeuvre(positions, uav, other, sample, pad, way, float(height), int(k), times,
+                      alignment)
+
+
+def _manoeuvre(positions: np.ndarray, uav: int, other: int, sample: int, padding: Padding,
+               direction: Direction, height: float, k: int, times: np.ndarray | None,
+               alignment: str) -> np.ndarray:
+    """One manoeuvre: the padding's profile along the direction's unit vector."""
+    samples, lifts = padding.checked_profile(sample, positions.shape[1], height=height, k=k,
+                                             times=times, alignment=alignment)
+    unit = direction.checked_unit(positions, uav, other, sample)
+    if direction.vertical:
+        positions[uav, samples, 2] += lifts if unit[2] == 1.0 else lifts * unit[2]
     else:
-        away = positions[uav, sample] - positions[other, sample]
-        norm = float(np.sqrt(_sq(away[0], away[1], away[2])))
-        unit = away / norm if norm > 0.0 else np.array([0.0, 0.0, 1.0])
-        positions[uav, samples] += values[:, None] * unit[None, :]
+        positions[uav, samples] += lifts[:, None] * unit[None, :]
     return samples
 
 
-def path_lengths(positions) -> np.ndarray:
-    """Length of every UAV's polyline path, metres, shape (n_uavs,)."""
-    pos = np.asarray(positions, dtype=float)
+def path_lengths(data: Trajectories) -> np.ndarray:
+    """Length of every UAV's polyline path, metres, shape (n_uavs,).
+
+    Parameters
+    ----------
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
+
+    Examples
+    --------
+    >>> p = np.zeros((1, 3, 3)); p[0, 1, 0] = 3.0; p[0, 2] = [3.0, 4.0, 0.0]
+    >>> path_lengths(p).tolist()
+    [7.0]
+    """
+    pos = as_positions(data, "data")
     return np.sqrt((np.diff(pos, axis=1) ** 2).sum(axis=-1)).sum(axis=1)
 
 
-@dataclass(frozen=True, eq=False)
-class AvoidanceResult:
+def avoidance_memory(n_uavs: int, n_samples: int) -> int:
+    """Bytes that avoidance on a swarm of this size needs at least (the paths, copied).
+
+    The paths after avoidance, the altitude-only checker's copy, and the
+    arrays of two collision detections: about five copies of the positions.
+    """
+    return 5 * n_uavs * n_samples * 3 * 8
+
+
+def _paths(data: Trajectories, times: Any, needs_times: bool) -> tuple[np.ndarray, Any]:
+    """Positions and, where known, sample times of the input (one input type)."""
+    if isinstance(data, (TrajectorySet, str, Path)) or needs_times or times is not None:
+        swarm = as_trajectories(data, times=times)
+        return swarm.positions, swarm.times
+    return as_positions(data, "data"), None
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class AvoidanceResult(SummaryDisplay):
     """Outcome of collision avoidance.
 
     Attributes
@@ -196,6 +197,7 @@ class AvoidanceResult:
     remaining : CollisionReport
         Detection over all UAVs (listed ones included) after avoidance.
     parameters : dict
+        Every setting, with the padding's and direction's names and configs.
     """
 
     positions: np.ndarray
@@ -221,31 +223,70 @@ class AvoidanceResult:
         """Colliding pairs after avoidance, over all UAVs."""
         return self.remaining.n_pairs
 
+    def _display_items(self) -> list:
+        state = "converged" if self.converged else (
+            "stopped at its budget" if self.budget_exhausted else "not converged")
+        return [("mode", self.mode), ("state", state),
+                ("n_manipulations", self.total_manipulations),
+                ("n_uavs_manipulated", int(np.count_nonzero(self.manipulations))),
+                ("n_listed_uavs", len(self.batching_list)),
+                ("n_remaining_pairs", self.remaining.n_pairs),
+                ("padding", self.parameters.get("padding")),
+                ("direction", self.parameters.get("direction"))]
+
+    def to_frame(self) -> "pd.DataFrame":
+        """The log of manipulations, one row each, in order, with the tracking array.
+
+        Columns: ``uav`` (the UAV changed), ``other`` (the UAV it avoided),
+        ``sample`` (their collision sample), ``count`` (the tracking-array
+        value of ``uav`` after this manipulation) and ``listed`` (``uav`` ended
+        on the batching list).
+        """
+        import pandas as pd
+
+        log = self.log
+        movers = log[:, 0]
+        count = np.zeros(log.shape[0], dtype=np.int64)
+        seen = np.zeros(self.manipulations.size, dtype=np.int64)
+        for i, u in enumerate(movers.tolist()):
+            seen[u] += 1
+            count[i] = seen[u]
+        listed = np.zeros(self.manipulations.size, dtype=bool)
+        listed[list(self.batching_list)] = True
+        frame = pd.DataFrame({"uav": movers, "other": log[:, 1], "sample": log[:, 2],
+                              "count": count, "listed": listed[movers]})
+        frame.index.name = "manipulation"
+        return frame
+
     def summary(self) -> dict:
-        """A JSON-able record of the outcome."""
+        """A JSON-able record of the outcome (keys: ``book/json_records.md``)."""
         m = self.manipulations
         return {
             "mode": self.mode,
             "converged": bool(self.converged),
-            "passes": int(self.passes),
-            "manipulations": int(m.sum()),
-            "max_manipulations": int(m.max()) if m.size else 0,
-            "uavs_manipulated": int(np.count_nonzero(m)),
+            "n_passes": int(self.passes),
+            "n_manipulations": int(m.sum()),
+            "max_manipulations_per_uav": int(m.max()) if m.size else 0,
+            "n_uavs_manipulated": int(np.count_nonzero(m)),
             "budget": self.budget,
             "budget_exhausted": bool(self.budget_exhausted),
-            "unremovable_pairs": int(self.unremovable_pairs.shape[0]),
-            "remaining_pairs": self.remaining.n_pairs,
-            "remaining_uavs": self.remaining.n_uavs,
-            "remaining_events": self.remaining.n_events,
+            "n_unremovable_pairs": int(self.unremovable_pairs.shape[0]),
+            "unremovable_pairs": self.unremovable_pairs.tolist(),
+            "n_remaining_pairs": self.remaining.n_pairs,
+            "n_remaining_uavs": self.remaining.n_uavs,
+            "n_remaining_events": self.remaining.n_events,
+            "n_listed_uavs": len(self.batching_list),
             "batching_list": [int(u) for u in self.batching_list],
             "tracking_array": [int(c) for c in m],
         }
 
 
-def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: float = 0.5, *,
-                     mode: str = "modified", limit: int = 10, k: int = 5, direction: str = "z",
-                     alignment: str = "centred", threshold: float | None = None,
-                     budget: int = DEFAULT_BUDGET, max_passes: int = 1000) -> AvoidanceResult:
+def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
+                     safe_distance: float = 0.5, *, mode: str = "modified", limit: int = 10,
+                     k: int = 5, padding: str | Padding = "triangle",
+                     direction: str | Direction = "z", alignment: str = "centred",
+                     threshold: float | None = None, budget: int = DEFAULT_BUDGET,
+                     max_passes: int = 1000, times: Any = None) -> AvoidanceResult:
     """Run the paper's collision avoidance over a swarm.
 
     Paper section 3.3.2 (standard avoidance, and the modified one with a
@@ -253,7 +294,7 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
 
     Parameters
     ----------
-    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
         Paths before avoidance, metres. Not changed.
     collision_radius : float
         ``R``, metres (> 0; paper 0.5).
@@ -264,7 +305,12 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
         Manipulations allowed per UAV in modified mode (>= 1; paper 10).
     k : int
         Half-width of the padding window, samples (>= 1; authors 5).
-    direction : {'z', 'away'}
+    padding : str or Padding
+        The shape of a manoeuvre: a registered name (``'triangle'``, the
+        paper's padding array) or an instance (:mod:`.strategies`).
+    direction : str or Direction
+        ``'z'`` (the paper: straight up), ``'away'``, another registered name,
+        or an instance.
     alignment : {'centred', 'as_coded'}
     threshold : float, optional
         Distance threshold, metres; default ``2R``.
@@ -272,6 +318,8 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
         Standard mode: stop after this many manipulations in total (>= 1).
     max_passes : int
         Safety cap on sweeps (>= 1).
+    times : array_like, shape (n_samples,), optional
+        Sample times of a bare array, seconds (a set or a file carries its own).
 
     Returns
     -------
@@ -287,26 +335,31 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
     >>> r.converged, r.batching_list, r.manipulations.tolist()
     (True, [1, 0], [10, 10])
     """
-    if hasattr(positions, "positions"):
-        positions = positions.positions
-    pos = np.array(finite_array(positions, "positions", shape=(None, None, 3)), dtype=float, copy=True)
-    n, s, _ = pos.shape
-    thr = distance_threshold(collision_radius, threshold)
-    pad = padding_array(collision_radius, safe_distance, k)
-    k = int(k)
+    radius = positive(collision_radius, "collision_radius")
+    safe = positive(safe_distance, "safe_distance")
+    thr = distance_threshold(radius, threshold)
+    k = positive_int(k, "k")
     mode = choice(mode, "mode", MODES)
-    direction = choice(direction, "direction", DIRECTIONS)
+    pad, way = get_padding(padding), get_direction(direction)
     alignment = choice(alignment, "alignment", ALIGNMENTS)
     limit = positive_int(limit, "limit")
     budget = positive_int(budget, "budget")
     max_passes = positive_int(max_passes, "max_passes")
+    positions, clock = _paths(data, times, pad.needs_times)
+    n, s, _ = positions.shape
     if s < 3:
-        raise InputError(f"positions must have at least 3 samples per UAV, got {s}")
+        raise InputError(f"data must have at least 3 samples per UAV, got {s}")
+    from .._memory import require_memory
+
+    require_memory(avoidance_memory(n, s), f"avoidance on {n} UAVs x {s} samples")
+    pos = np.array(positions, dtype=float, copy=True)
+    height = 2.0 * radius + safe
     cap = limit if mode == "modified" else None
 
-    before = detect_collisions(pos, collision_radius, threshold=thr)
-    unremovable = _unremovable_pairs(before, s, alignment)
-    checker = _ZChecker(pos, thr) if direction == "z" else _FullChecker(pos, thr)
+    before = detect_collisions(pos, radius, threshold=thr)
+    fixed = pad.fixed_samples(s, height=height, k=k, times=clock, alignment=alignment)
+    unremovable = _unremovable_pairs(before, fixed)
+    checker = _ZChecker(pos, thr) if way.vertical else _FullChecker(pos, thr)
 
     counts = np.zeros(n, dtype=np.int64)
     listed = np.zeros(n, dtype=bool)
@@ -340,8 +393,7 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
                         listed[x] = True
                         batching_list.append(int(x))
                     continue
-                changed_samples = apply_padding(pos, mover, other, w, pad, k, alignment, direction)
-                checker.moved(mover, changed_samples)
+                _manoeuvre(pos, mover, other, w, pad, way, height, k, clock, alignment)
                 counts[mover] += 1
                 log.append((int(mover), int(other), int(w)))
                 if cap is None and len(log) >= budget:
@@ -353,10 +405,13 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
             converged = True
             break
 
-    remaining = detect_collisions(pos, collision_radius, threshold=thr)
-    params = {"collision_radius": float(collision_radius), "safe_distance": float(safe_distance),
-              "threshold": thr, "mode": mode, "limit": limit if mode == "modified" else None,
-              "k": k, "direction": direction, "alignment": alignment,
+    remaining = detect_collisions(pos, radius, threshold=thr)
+    pad_name, pad_config = strategy_record(pad, padding)
+    way_name, way_config = strategy_record(way, direction)
+    params = {"collision_radius": radius, "safe_distance": safe, "threshold": thr, "mode": mode,
+              "limit": limit if mode == "modified" else None, "k": k, "padding": pad_name,
+              "padding_config": pad_config, "direction": way_name,
+              "direction_config": way_config, "alignment": alignment,
               "budget": budget if mode == "standard" else None}
     pos.setflags(write=False)
     return AvoidanceResult(
@@ -367,9 +422,8 @@ def avoid_collisions(positions, collision_radius: float = 0.5, safe_distance: fl
         remaining=remaining, parameters=params)
 
 
-def _unremovable_pairs(report: CollisionReport, n_samples: int, alignment: str) -> np.ndarray:
+def _unremovable_pairs(report: CollisionReport, fixed: np.ndarray) -> np.ndarray:
     """Pairs colliding at a sample that no padding changes (their collision is permanent)."""
-    fixed = [0, n_samples - 1] if alignment == "centred" else [0]
     ev = report.events
     hit = np.isin(ev[:, 2], fixed)
     if not hit.any():
@@ -416,7 +470,8 @@ class _ZChecker:
         n = pos.shape[0]
         flat = pos.copy()
         flat[:, :, 2] = 0.0
-        ev = detect_collisions(flat, 0.5 * thr, threshold=thr).events  # horizontally close (i, j, s)
+        # horizontally close (i, j, s)
+        ev = detect_collisions(flat, 0.5 * thr, threshold=thr).events
         i, j, smp = ev[:, 0], ev[:, 1], ev[:, 2]
         u = np.concatenate([i, j])
         v = np.concatenate([j, i])

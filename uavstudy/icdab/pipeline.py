@@ -3,35 +3,80 @@
 Paper sections 3.3 and 4.2 (Tables 8 and 9); SPEC section 3. Beyond the
 paper, each run also checks its take-off schedule (:mod:`.schedule`) and
 compares the greedy batching with DSatur and the clique bound.
+
+Every function here takes its trajectories as a TrajectorySet, a path or an
+array (:func:`uavstudy.data.as_trajectories`). Delays and makespans need the
+sample times: a bare array without ``times=`` is taken as sampled 1 s apart,
+with an :class:`~uavstudy.data.AssumptionWarning`.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import TYPE_CHECKING, Any, Iterable
 
 import numpy as np
 
-from .._checks import InputError, choice, finite_array, positive, positive_int
+from .._checks import InputError, choice, positive, positive_int
+from .._display import SummaryDisplay
 from ..data import TrajectorySet, as_trajectories
-from .avoidance import (ALIGNMENTS, DEFAULT_BUDGET, DIRECTIONS, MODES, AvoidanceResult,
-                        avoid_collisions, path_lengths)
+from .avoidance import (DEFAULT_BUDGET, MODES, AvoidanceResult, Trajectories, _manoeuvre,
+                        _paths, avoid_collisions, avoidance_memory, path_lengths)
 from .batching import (Batches, baseline_batches, clique_bound, conflict_graph, dsatur_batches,
                        icdab_batches)
 from .detection import CollisionReport, detect_collisions, distance_threshold
 from .schedule import GROUND_RULES, ScheduleResult, smallest_safe_delay
+from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
+                         strategy_record)
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "ICDABResult",
+    "SWEEP_COLUMNS",
     "batching_bounds",
     "cascade_example",
     "cascade_manipulations",
+    "icdab_memory",
     "run_icdab",
     "sweep_safe_distance",
 ]
 
+#: Columns of :func:`sweep_safe_distance` (the schedule's three only with ``verify``).
+SWEEP_COLUMNS = (
+    "n_remaining_pairs", "n_remaining_uavs", "n_remaining_events", "n_listed_uavs", "n_batches",
+    "largest_batch", "n_manipulations", "n_new_pairs", "n_cascade_manipulations",
+    "path_increase_mean_m", "path_increase_max_m", "delay_s", "takeoff_makespan_s",
+    "mission_makespan_s",
+)
+_SCHEDULE_COLUMNS = ("delay_s", "takeoff_makespan_s", "mission_makespan_s")
 
-@dataclass(frozen=True, eq=False)
-class ICDABResult:
+
+def _batching_record(b: Batches) -> dict:
+    return {"method": b.method, "n_batches": b.n_batches, "largest_batch": b.largest,
+            "sizes": b.sizes, "free_batch": bool(b.free_batch)}
+
+
+def _detection_record(d: CollisionReport) -> dict:
+    return {"n_pairs": d.n_pairs, "n_uavs": d.n_uavs, "n_events": d.n_events,
+            "list_count": d.list_count, "threshold_m": float(d.threshold),
+            "collision_radius_m": float(d.collision_radius),
+            "time_model": getattr(d, "time_model", "samples"),
+            "pairs": d.pairs.tolist(), "uavs": d.uavs.tolist()}
+
+
+def _schedule_record(s: ScheduleResult) -> dict:
+    return {"delay_s": s.delta, "delay_samples": s.delay_samples,
+            "n_pairs": s.verification.n_pairs, "n_events": s.verification.n_events,
+            "checked_delay_s": s.checked_delay_samples * s.sample_period, "safe": bool(s.safe),
+            "ground": s.ground, "time_model": getattr(s, "time_model", "samples"),
+            "takeoff_makespan_s": s.takeoff_makespan, "mission_makespan_s": s.mission_makespan,
+            "n_within_batch_pairs": s.within_batch_pairs, "n_pad_conflicts": s.pad_conflicts}
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class ICDABResult(SummaryDisplay):
     """Everything one ICDAB run found.
 
     Attributes
@@ -52,6 +97,8 @@ class ICDABResult:
         The list batched: the avoidance's batching list, plus -- where
         avoidance did not converge -- every UAV still in a collision.
     parameters : dict
+        Every setting of the run, with the padding's and direction's names
+        and configs.
     """
 
     trajectories: TrajectorySet
@@ -72,41 +119,120 @@ class ICDABResult:
         """Path-length increase that avoidance caused, metres per UAV."""
         return path_lengths(self.avoidance.positions) - path_lengths(self.trajectories.positions)
 
+    def record(self) -> dict:
+        """The run in one flat row: counts, batches, the schedule and the path increase.
+
+        Keys: the parameters (``collision_radius``, ``safe_distance``,
+        ``threshold``, ``mode``, ``limit``, ``k``, ``padding``, ``direction``,
+        ``alignment``, ``ground``), then ``n_uavs``, the detection (``n_pairs``,
+        ``n_colliding_uavs``, ``n_events``, ``list_count``), the avoidance
+        (``converged``, ``n_manipulations``, ``n_uavs_manipulated``,
+        ``n_remaining_pairs``, ``n_remaining_uavs``, ``n_remaining_events``,
+        ``n_new_pairs``: pairs after avoidance that did not collide before,
+        ``n_cascade_manipulations``), the batching (``n_listed_uavs``,
+        ``n_batches``, ``largest_batch``, ``baseline_n_batches``,
+        ``baseline_largest_batch``), the schedule (``safe``, ``delay_s``,
+        ``takeoff_makespan_s``, ``mission_makespan_s``; NaN without
+        verification or without a safe delay) and ``path_increase_mean_m``,
+        ``path_increase_max_m``.
+        """
+        p = self.parameters
+        det, av, sch = self.detection, self.avoidance, self.schedule
+        before = {tuple(x) for x in det.pairs.tolist()}
+        after = {tuple(x) for x in av.remaining.pairs.tolist()}
+        inc = self.path_increase()
+        nan = math.nan
+        found = sch is not None and sch.delta is not None
+        return {
+            **{key: p[key] for key in ("collision_radius", "safe_distance", "threshold", "mode",
+                                       "limit", "k", "padding", "direction", "alignment",
+                                       "ground")},
+            "n_uavs": self.trajectories.n_uavs,
+            "n_pairs": det.n_pairs, "n_colliding_uavs": det.n_uavs, "n_events": det.n_events,
+            "list_count": det.list_count,
+            "converged": bool(av.converged), "n_manipulations": av.total_manipulations,
+            "n_uavs_manipulated": int(np.count_nonzero(av.manipulations)),
+            "n_remaining_pairs": av.remaining.n_pairs, "n_remaining_uavs": av.remaining.n_uavs,
+            "n_remaining_events": av.remaining.n_events, "n_new_pairs": len(after - before),
+            "n_cascade_manipulations": cascade_manipulations(self),
+            "n_listed_uavs": len(self.batching_list), "n_batches": self.batches.n_batches,
+            "largest_batch": self.batches.largest, "baseline_n_batches": self.baseline.n_batches,
+            "baseline_largest_batch": self.baseline.largest,
+            "safe": bool(sch.safe) if sch is not None else None,
+            "delay_s": float(sch.delta) if found else nan,
+            "takeoff_makespan_s": float(sch.takeoff_makespan) if found else nan,
+            "mission_makespan_s": float(sch.mission_makespan) if found else nan,
+            "path_increase_mean_m": float(inc.mean()), "path_increase_max_m": float(inc.max()),
+        }
+
+    def to_frame(self) -> "pd.DataFrame":
+        """A one-row table of :meth:`record`."""
+        import pandas as pd
+
+        return pd.DataFrame([self.record()])
+
+    def _display_items(self) -> list:
+        av, sch = self.avoidance, self.schedule
+        items = [("n_uavs", self.trajectories.n_uavs), ("n_pairs", self.detection.n_pairs),
+                 ("padding", self.parameters.get("padding")),
+                 ("direction", self.parameters.get("direction")),
+                 ("n_manipulations", av.total_manipulations),
+                 ("n_listed_uavs", len(self.batching_list)),
+                 ("n_batches", self.batches.n_batches), ("largest_batch", self.batches.largest),
+                 ("baseline_n_batches", self.baseline.n_batches)]
+        if sch is not None:
+            items.append(("delay_s", sch.delta if sch.delta is not None else "none found"))
+        return items
+
     def summary(self) -> dict:
-        """The JSON record the command line prints."""
+        """The JSON record the command line prints (keys: ``book/json_records.md``)."""
         inc = self.path_increase()
         moved = self.avoidance.manipulations > 0
-        det = self.detection
-        av = self.avoidance.summary()
-        av["batching_list"] = [int(u) for u in self.batching_list]
-        av["avoidance_batching_list"] = [int(u) for u in self.avoidance.batching_list]
+        batching = _batching_record(self.batches)
+        batching["batched_uavs"] = [int(u) for u in self.batching_list]
+        batching["n_batched_uavs"] = len(self.batching_list)
         return {
             "parameters": self.parameters,
             "n_uavs": self.trajectories.n_uavs,
-            "detection": {"pairs": det.n_pairs, "uavs": det.n_uavs, "events": det.n_events,
-                          "list_count": det.list_count, "threshold": det.threshold},
-            "avoidance": av,
-            "path_increase": {
+            "n_samples": self.trajectories.n_samples,
+            "detection": _detection_record(self.detection),
+            "avoidance": self.avoidance.summary(),
+            "path_increase_m": {
                 "mean": float(inc.mean()),
                 "max": float(inc.max()),
                 "mean_manipulated": float(inc[moved].mean()) if moved.any() else 0.0,
             },
-            "batching": self.batches.summary(),
-            "baseline_batching": self.baseline.summary(),
-            "verification": None if self.schedule is None else self.schedule.summary(),
+            "batching": batching,
+            "baseline_batching": _batching_record(self.baseline),
+            "verification": None if self.schedule is None else _schedule_record(self.schedule),
         }
 
 
-def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *,
-              limit: int = 10, mode: str = "modified", k: int = 5, direction: str = "z",
+def icdab_memory(n_uavs: int, n_samples: int) -> int:
+    """Bytes one ICDAB run on a swarm of this size needs at least.
+
+    Avoidance (:func:`~uavstudy.icdab.avoidance.avoidance_memory`) plus the
+    schedule's search, which lays every UAV on one clock several samples long:
+    a lower bound of ten copies of the positions in all.
+    """
+    return avoidance_memory(n_uavs, n_samples) + 5 * n_uavs * n_samples * 3 * 8
+
+
+def _strategies(padding: Any, direction: Any) -> tuple[Padding, Direction]:
+    return get_padding(padding), get_direction(direction)
+
+
+def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: float = 0.5, *,
+              limit: int = 10, mode: str = "modified", k: int = 5,
+              padding: str | Padding = "triangle", direction: str | Direction = "z",
               alignment: str = "centred", threshold: float | None = None,
               ground: str = "absent", budget: int = DEFAULT_BUDGET, verify: bool = True,
-              max_delay: float | None = None) -> ICDABResult:
+              max_delay: float | None = None, times: Any = None) -> ICDABResult:
     """Run the whole ICDAB: detect, avoid, batch, verify.
 
     Paper section 3.3 (and the Table 8 comparison with the standard
     baseline). Every parameter is checked first, so bad input fails before any
-    work is done.
+    work is done. Collisions are checked at the samples (the paper's rule).
 
     Parameters
     ----------
@@ -120,7 +246,11 @@ def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *
     mode : {'modified', 'standard'}
     k : int
         Half-width of the padding window (>= 1; authors 5).
-    direction : {'z', 'away'}
+    padding : str or Padding
+        ``'triangle'`` (the paper's padding array, the default), another
+        registered name, or an instance (:mod:`uavstudy.icdab.strategies`).
+    direction : str or Direction
+        ``'z'`` (the paper), ``'away'``, another registered name, or an instance.
     alignment : {'centred', 'as_coded'}
     threshold : float, optional
         Distance threshold (default ``2R``).
@@ -132,6 +262,9 @@ def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *
         Search and check the take-off schedule.
     max_delay : float, optional
         Largest inter-batch delay searched, seconds.
+    times : array_like, shape (n_samples,), optional
+        Sample times of a bare array, seconds. Without them a bare array is
+        taken as sampled 1 s apart (with an AssumptionWarning).
 
     Returns
     -------
@@ -141,8 +274,8 @@ def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *
     --------
     >>> from uavstudy.data import generate_swarm
     >>> r = run_icdab(generate_swarm(40, seed=3), verify=False)
-    >>> sum(r.batches.sizes)
-    40
+    >>> sum(r.batches.sizes), r.parameters["padding"]
+    (40, 'triangle')
     """
     radius = positive(collision_radius, "collision_radius")
     safe = positive(safe_distance, "safe_distance")
@@ -150,16 +283,20 @@ def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *
     k = positive_int(k, "k")
     budget = positive_int(budget, "budget")
     mode = choice(mode, "mode", MODES)
-    direction = choice(direction, "direction", DIRECTIONS)
+    pad, way = _strategies(padding, direction)
     alignment = choice(alignment, "alignment", ALIGNMENTS)
     ground = choice(ground, "ground", GROUND_RULES)
     thr = distance_threshold(radius, threshold)
-    swarm = as_trajectories(data)
+    swarm = as_trajectories(data, times=times)
+    from .._memory import require_memory
+
+    require_memory(icdab_memory(swarm.n_uavs, swarm.n_samples),
+                   f"ICDAB on {swarm.n_uavs} UAVs x {swarm.n_samples} samples")
 
     detection = detect_collisions(swarm.positions, radius, threshold=thr)
-    avoidance = avoid_collisions(swarm.positions, radius, safe, mode=mode, limit=limit, k=k,
-                                 direction=direction, alignment=alignment, threshold=thr,
-                                 budget=budget)
+    avoidance = avoid_collisions(swarm, radius, safe, mode=mode, limit=limit, k=k,
+                                 padding=padding, direction=direction, alignment=alignment,
+                                 threshold=thr, budget=budget)
     listed = list(avoidance.batching_list)
     if not avoidance.converged:
         # UAVs still colliding off the list are batched too, so every batch is safe
@@ -171,9 +308,12 @@ def run_icdab(data, collision_radius: float = 0.5, safe_distance: float = 0.5, *
     if verify:
         schedule = smallest_safe_delay(avoidance.positions, batches, swarm.times, radius,
                                        threshold=thr, ground=ground, max_delay=max_delay)
+    pad_name, pad_config = strategy_record(pad, padding)
+    way_name, way_config = strategy_record(way, direction)
     params = {"collision_radius": radius, "safe_distance": safe, "threshold": thr,
               "limit": limit if mode == "modified" else None, "mode": mode, "k": k,
-              "direction": direction, "alignment": alignment, "ground": ground,
+              "padding": pad_name, "padding_config": pad_config, "direction": way_name,
+              "direction_config": way_config, "alignment": alignment, "ground": ground,
               "budget": budget if mode == "standard" else None}
     return ICDABResult(trajectories=swarm, detection=detection, avoidance=avoidance,
                        batches=batches, baseline=baseline, schedule=schedule,
@@ -216,33 +356,47 @@ def cascade_manipulations(result: ICDABResult) -> int:
     return int(sum((min(a, b), max(a, b)) not in before for a, b, _ in log.tolist()))
 
 
-def cascade_example(data, collision_radius: float = 0.5, small: float = 0.5, large: float = 2.9, *,
-                    k: int = 5, alignment: str = "centred", threshold: float | None = None):
+def cascade_example(data: Trajectories, collision_radius: float = 0.5, small: float = 0.5,
+                    large: float = 2.9, *, k: int = 5, padding: str | Padding = "triangle",
+                    direction: str | Direction = "z", alignment: str = "centred",
+                    threshold: float | None = None, times: Any = None) -> dict | None:
     """One manoeuvre that clears UAV2 but runs into UAV3 with a large safe distance only.
 
     The paper's figure A/B. On the unchanged paths, for each colliding pair
-    (UAV1, UAV2) in order, UAV1 is lifted once at their first colliding sample
+    (UAV1, UAV2) in order, UAV1 is moved once at their first colliding sample
     with the ``small`` and with the ``large`` safe distance. The first pair for
-    which the large lift brings UAV1 into a UAV it did not collide with before
-    (UAV3), while the small lift does not, is returned.
+    which the large manoeuvre brings UAV1 into a UAV it did not collide with
+    before (UAV3), while the small one does not, is returned.
+
+    Parameters
+    ----------
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
+    collision_radius : float
+        ``R``, metres.
+    small, large : float
+        The two safe distances, metres (> 0).
+    k, padding, direction, alignment, threshold, times
+        As :func:`avoid_collisions`.
 
     Returns
     -------
     dict or None
-        ``uav1, uav2, uav3, sample`` and the paths after each single lift
+        ``uav1, uav2, uav3, sample`` and the paths after each single manoeuvre
         (``small_positions``, ``large_positions``); None when no pair shows it.
     """
-    from .avoidance import apply_padding, padding_array
-
-    swarm = as_trajectories(data)
-    pos = swarm.positions
-    thr = distance_threshold(collision_radius, threshold)
-    report = detect_collisions(pos, collision_radius, threshold=thr)
+    radius = positive(collision_radius, "collision_radius")
+    heights = {"small": 2.0 * radius + positive(small, "small"),
+               "large": 2.0 * radius + positive(large, "large")}
+    k = positive_int(k, "k")
+    pad, way = _strategies(padding, direction)
+    alignment = choice(alignment, "alignment", ALIGNMENTS)
+    thr = distance_threshold(radius, threshold)
+    pos, clock = _paths(data, times, pad.needs_times)
+    report = detect_collisions(pos, radius, threshold=thr)
     adj = report.adjacency()
     last = pos.shape[1] - 1
-    pads = {name: padding_array(collision_radius, sd, k) for name, sd in (("small", small), ("large", large))}
 
-    def partners(p, u):
+    def partners(p: np.ndarray, u: int) -> set:
         d = p - p[u]
         hit = (d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2]) < thr * thr
         hit[u] = False
@@ -252,9 +406,9 @@ def cascade_example(data, collision_radius: float = 0.5, small: float = 0.5, lar
         if not k < w < last - k:
             continue
         after = {}
-        for name, pad in pads.items():
+        for name, height in heights.items():
             p = np.array(pos, copy=True)
-            apply_padding(p, u1, u2, w, pad, k, alignment, "z")
+            _manoeuvre(p, u1, u2, w, pad, way, height, k, clock, alignment)
             after[name] = p
         new_small = partners(after["small"], u1) - adj[u1]
         new_large = partners(after["large"], u1) - adj[u1]
@@ -264,10 +418,12 @@ def cascade_example(data, collision_radius: float = 0.5, small: float = 0.5, lar
     return None
 
 
-def sweep_safe_distance(data, values, collision_radius: float = 0.5, *, limit: int = 10,
-                        k: int = 5, direction: str = "z", alignment: str = "centred",
-                        threshold: float | None = None, ground: str = "absent",
-                        verify: bool = True, progress: bool = False):
+def sweep_safe_distance(data: Trajectories, values: Iterable[float],
+                        collision_radius: float = 0.5, *, limit: int = 10, k: int = 5,
+                        padding: str | Padding = "triangle", direction: str | Direction = "z",
+                        alignment: str = "centred", threshold: float | None = None,
+                        ground: str = "absent", verify: bool = True, progress: bool = False,
+                        times: Any = None) -> "pd.DataFrame":
     """ICDAB (modified mode) at every safe distance in ``values`` (the paper's Table 9).
 
     Parameters
@@ -275,7 +431,7 @@ def sweep_safe_distance(data, values, collision_radius: float = 0.5, *, limit: i
     data : TrajectorySet, path or array
     values : sequence of float
         Safe distances, metres (each > 0).
-    collision_radius, limit, k, direction, alignment, threshold, ground, verify
+    collision_radius, limit, k, padding, direction, alignment, threshold, ground, verify, times
         As :func:`run_icdab`.
     progress : bool
         Show a tqdm progress bar on standard error.
@@ -283,51 +439,35 @@ def sweep_safe_distance(data, values, collision_radius: float = 0.5, *, limit: i
     Returns
     -------
     pandas.DataFrame
-        Indexed by ``safe_distance``: remaining pairs, UAVs and events after
-        avoidance, batching-list length, batches, largest batch, manipulations,
-        pairs created by avoidance, path-length increase, and (with ``verify``)
-        the smallest safe delay.
+        Indexed by ``safe_distance_m``, one row per value, the columns of
+        :data:`SWEEP_COLUMNS` (the values of :meth:`ICDABResult.record`):
+        pairs, UAVs and events left after avoidance, listed UAVs, batches,
+        largest batch, manipulations, pairs created by avoidance, cascade
+        manipulations, path-length increase, and (with ``verify``) the
+        smallest safe delay and the makespans, seconds.
     """
     import pandas as pd
 
-    vals = [positive(v, "safe distance") for v in np.atleast_1d(np.asarray(values, dtype=object))]
+    vals = [positive(v, "each safe distance in values")
+            for v in np.atleast_1d(np.asarray(values, dtype=object))]
     if not vals:
-        raise InputError("give at least one safe distance")
+        raise InputError("values must hold at least one safe distance")
     # check every other parameter once, before the first run
+    _strategies(padding, direction)
     run_kwargs = dict(limit=positive_int(limit, "limit"), k=positive_int(k, "k"),
-                      direction=choice(direction, "direction", DIRECTIONS),
+                      padding=padding, direction=direction,
                       alignment=choice(alignment, "alignment", ALIGNMENTS),
                       threshold=distance_threshold(collision_radius, threshold),
                       ground=choice(ground, "ground", GROUND_RULES), verify=bool(verify))
-    swarm = as_trajectories(data)
-    iterator = vals
+    swarm = as_trajectories(data, times=times)
+    iterator: Iterable[float] = vals
     if progress:
         from tqdm.auto import tqdm
 
         iterator = tqdm(vals, desc="safe distance", unit="run")
+    columns = [c for c in SWEEP_COLUMNS if verify or c not in _SCHEDULE_COLUMNS]
     rows = []
     for v in iterator:
-        r = run_icdab(swarm, collision_radius, v, mode="modified", **run_kwargs)
-        before = {tuple(p) for p in r.detection.pairs.tolist()}
-        after = {tuple(p) for p in r.avoidance.remaining.pairs.tolist()}
-        inc = r.path_increase()
-        row = {
-            "safe_distance": v,
-            "remaining_pairs": r.avoidance.remaining.n_pairs,
-            "remaining_uavs": r.avoidance.remaining.n_uavs,
-            "remaining_events": r.avoidance.remaining.n_events,
-            "batching_list": len(r.batching_list),
-            "batches": r.batches.n_batches,
-            "largest_batch": r.batches.largest,
-            "manipulations": r.avoidance.total_manipulations,
-            "new_pairs": len(after - before),
-            "cascade_manipulations": cascade_manipulations(r),
-            "path_increase_mean": float(inc.mean()),
-            "path_increase_max": float(inc.max()),
-        }
-        if verify:
-            row["delta"] = np.nan if r.schedule.delta is None else r.schedule.delta
-            row["takeoff_makespan"] = (np.nan if r.schedule.delta is None
-                                       else r.schedule.takeoff_makespan)
-        rows.append(row)
-    return pd.DataFrame(rows).set_index("safe_distance")
+        rec = run_icdab(swarm, collision_radius, v, mode="modified", **run_kwargs).record()
+        rows.append({"safe_distance_m": v, **{c: rec[c] for c in columns}})
+    return pd.DataFrame(rows).set_index("safe_distance_m")
