@@ -137,3 +137,95 @@ def test_cascade_example_is_what_it_says():
     assert not partners(e["small_positions"]) - original
     changed = np.flatnonzero(np.any(e["large_positions"] != swarm.positions, axis=(1, 2)))
     assert changed.tolist() == [u1]
+
+
+def test_results_read_well_in_a_notebook(swarm):
+    r = run_icdab(swarm, 0.5, 0.5)
+    for obj in (r, r.avoidance):
+        text = repr(obj)
+        assert len(text) < 400 and text.count("\n") <= 3 and "array" not in text
+        html = obj._repr_html_()
+        assert html.startswith("<table>") and len(html) < 2000
+    assert f"n_batches={r.batches.n_batches}" in repr(r) and "padding=triangle" in repr(r)
+    assert f"n_manipulations={r.avoidance.total_manipulations}" in repr(r.avoidance)
+
+
+def test_the_avoidance_log_as_a_table(swarm):
+    av = run_icdab(swarm, 0.5, 0.5, verify=False).avoidance
+    log = av.to_frame()
+    assert list(log.columns) == ["uav", "other", "sample", "count", "listed"]
+    np.testing.assert_array_equal(log[["uav", "other", "sample"]].to_numpy(), av.log)
+    # the last count of each UAV is its tracking-array value
+    last = log.groupby("uav")["count"].max()
+    assert (last == av.manipulations[last.index]).all()
+    assert log["count"].min() == 1
+    assert set(log.loc[log["listed"], "uav"]) <= set(av.batching_list)
+
+
+def test_a_run_as_one_row(swarm):
+    r = run_icdab(swarm, 0.5, 0.5)
+    row = r.to_frame()
+    assert row.shape[0] == 1
+    rec = row.iloc[0]
+    assert rec["n_pairs"] == r.detection.n_pairs and rec["n_batches"] == r.batches.n_batches
+    assert rec["delay_s"] == r.schedule.delta and rec["padding"] == "triangle"
+    assert rec["n_listed_uavs"] == len(r.batching_list)
+    assert rec["baseline_n_batches"] == r.baseline.n_batches
+    assert rec["path_increase_max_m"] == pytest.approx(r.path_increase().max())
+    quick = run_icdab(swarm, 0.5, 0.5, verify=False).record()
+    assert np.isnan(quick["delay_s"]) and quick["safe"] is None
+
+
+def test_a_bare_array_carries_the_one_second_assumption(swarm):
+    from uavstudy.data import AssumptionWarning
+
+    with pytest.warns(AssumptionWarning, match="1 s apart"):
+        bare = run_icdab(swarm.positions, 0.5, 0.5)
+    assert bare.schedule.delta == run_icdab(swarm, 0.5, 0.5).schedule.delta  # 1 s samples here
+    half = run_icdab(swarm.positions, 0.5, 0.5, times=swarm.times * 0.5)
+    assert half.schedule.delta == pytest.approx(0.5 * bare.schedule.delta)
+    assert half.schedule.takeoff_makespan == pytest.approx(0.5 * bare.schedule.takeoff_makespan)
+    with pytest.raises(InputError, match="carries its own sample times"):
+        run_icdab(swarm, times=swarm.times)
+
+
+def test_every_input_type_gives_the_same_run(swarm, tmp_path):
+    path = swarm.save(tmp_path / "s.npz")
+    ref = run_icdab(swarm, verify=False).summary()
+    for data in (path, str(path)):
+        assert run_icdab(data, verify=False).summary() == ref
+    e = cascade_example(swarm, 0.5, 0.5, 2.9)
+    e_path = cascade_example(path, 0.5, 0.5, 2.9)
+    e_array = cascade_example(swarm.positions, 0.5, 0.5, 2.9)
+    assert (e is None) == (e_path is None) == (e_array is None)
+    if e is not None:
+        np.testing.assert_array_equal(e["large_positions"], e_array["large_positions"])
+
+
+def test_a_swarm_too_large_for_memory_is_refused_before_work(swarm, monkeypatch):
+    from uavstudy import _memory
+    from uavstudy.icdab.pipeline import icdab_memory
+
+    need = icdab_memory(swarm.n_uavs, swarm.n_samples)
+    monkeypatch.setattr(_memory, "available_memory", lambda *a: need - 1)
+    with pytest.raises(InputError, match=r"ICDAB on 70 UAVs x 201 samples needs about "
+                                         r"[0-9.]+ MB of memory, but [0-9.]+ MB is available") as info:
+        run_icdab(swarm)
+    assert "\n" not in str(info.value)
+    monkeypatch.setattr(_memory, "available_memory", lambda *a: need)
+    run_icdab(swarm, verify=False)
+
+
+def test_the_memory_estimate_is_a_lower_bound_of_the_peak(swarm):
+    import tracemalloc
+
+    from uavstudy.icdab.avoidance import avoidance_memory
+    from uavstudy.icdab.pipeline import icdab_memory
+
+    tracemalloc.start()
+    try:
+        run_icdab(swarm, 0.5, 0.5)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert avoidance_memory(70, 201) < icdab_memory(70, 201) <= peak

@@ -132,3 +132,11 @@ def test_save_to_missing_folder_is_refused(swarm, tmp_path):
         swarm.save(tmp_path / "no" / "s.npz")
     with pytest.raises(InputError, match="unknown format"):
         swarm.save(tmp_path / "s.xyz")
+
+
+def test_a_set_copies_the_callers_arrays_and_leaves_them_writeable(swarm):
+    pos = np.array(swarm.positions)
+    s = TrajectorySet(pos, swarm.times, swarm.waypoints, swarm.time_points, {})
+    assert pos.flags.writeable and not s.positions.flags.writeable
+    pos[0, 0, 0] += 1.0
+    assert s.positions[0, 0, 0] == swarm.positions[0, 0, 0]

@@ -8,13 +8,16 @@ are reached at t = 0, 100 and 200 s and the path is sampled 201 times.
 """
 from __future__ import annotations
 
+import numbers
+from typing import Any, Sequence
+
 import numpy as np
 
-from .._checks import InputError, choice, positive_int, real
+from .._checks import InputError, as_rng, choice, positive_int, real
 from .minjerk import minimum_jerk_trajectory
 from .trajectory_set import TrajectorySet
 
-__all__ = ["GENERATORS", "sample_waypoints", "generate_swarm"]
+__all__ = ["GENERATORS", "sample_waypoints", "generate_swarm", "swarm_memory"]
 
 GENERATORS = ("minjerk", "flight")
 
@@ -25,7 +28,7 @@ DEFAULT_TIME_POINTS = (0.0, 100.0, 200.0)
 DEFAULT_N_SAMPLES = 201
 
 
-def _range(value, name):
+def _range(value: Any, name: str) -> tuple[float, float]:
     try:
         lo, hi = (real(v, name) for v in value)
     except (TypeError, ValueError) as exc:
@@ -37,18 +40,19 @@ def _range(value, name):
     return lo, hi
 
 
-def sample_waypoints(n_uavs: int, rng: np.random.Generator,
-                     start_range=DEFAULT_START_RANGE,
-                     destination_range=DEFAULT_DESTINATION_RANGE,
-                     altitude_range=DEFAULT_ALTITUDE_RANGE) -> np.ndarray:
+def sample_waypoints(n_uavs: int, rng: int | np.random.Generator | None,
+                     start_range: Sequence[float] = DEFAULT_START_RANGE,
+                     destination_range: Sequence[float] = DEFAULT_DESTINATION_RANGE,
+                     altitude_range: Sequence[float] = DEFAULT_ALTITUDE_RANGE) -> np.ndarray:
     """Draw each UAV's [start, intermediate, destination] as the authors do.
 
     Parameters
     ----------
     n_uavs : int
         Number of UAVs (>= 1).
-    rng : numpy.random.Generator
-        Source of randomness; draws are start (x, y), destination (x, y), then altitude.
+    rng : int, numpy.random.Generator or None
+        Source of randomness (an int seeds ``numpy.random.default_rng``); draws
+        are start (x, y), destination (x, y), then altitude.
     start_range, destination_range, altitude_range : (float, float)
         Uniform ranges of the start x, y, destination x, y and intermediate z, metres.
 
@@ -66,6 +70,7 @@ def sample_waypoints(n_uavs: int, rng: np.random.Generator,
     True
     """
     n_uavs = positive_int(n_uavs, "n_uavs")
+    rng = as_rng(rng)
     s_lo, s_hi = _range(start_range, "start_range")
     d_lo, d_hi = _range(destination_range, "destination_range")
     a_lo, a_hi = _range(altitude_range, "altitude_range")
@@ -80,13 +85,42 @@ def sample_waypoints(n_uavs: int, rng: np.random.Generator,
     return wp
 
 
-def generate_swarm(n_uavs: int = 500, seed: int = 0, generator: str = "minjerk", *,
-                   start_range=DEFAULT_START_RANGE,
-                   destination_range=DEFAULT_DESTINATION_RANGE,
-                   altitude_range=DEFAULT_ALTITUDE_RANGE,
-                   time_points=DEFAULT_TIME_POINTS,
+def swarm_memory(n_uavs: int, n_samples: int = DEFAULT_N_SAMPLES,
+                 generator: str = "minjerk") -> int:
+    """Bytes that generating a swarm of this size needs at least.
+
+    ``minjerk``: the positions (one copy); ``flight``: the simulation's
+    states, references and gusts besides them (seven copies). ``tracemalloc``
+    measures 1.14 and 7.3 copies at 1000 to 3000 UAVs.
+    """
+    copies = 1 if generator == "minjerk" else 7
+    return copies * int(n_uavs) * int(n_samples) * 3 * 8
+
+
+def _streams(seed: Any) -> tuple[np.random.Generator, np.random.Generator, int | None]:
+    """The waypoint and flight streams of a seed, and the seed to record (None: not an int)."""
+    if isinstance(seed, numbers.Integral) and not isinstance(seed, bool):
+        seed = positive_int(seed, "seed", minimum=0)
+        waypoint_seq, flight_seq = np.random.SeedSequence(seed).spawn(2)
+        return np.random.default_rng(waypoint_seq), np.random.default_rng(flight_seq), seed
+    if isinstance(seed, np.random.Generator):
+        waypoint_rng, flight_rng = seed.spawn(2)
+        return waypoint_rng, flight_rng, None
+    if seed is None:
+        waypoint_seq, flight_seq = np.random.SeedSequence().spawn(2)
+        return np.random.default_rng(waypoint_seq), np.random.default_rng(flight_seq), None
+    raise InputError(f"seed must be an integer >= 0, a numpy.random.Generator or None, "
+                     f"got {seed!r}")
+
+
+def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0,
+                   generator: str = "minjerk", *,
+                   start_range: Sequence[float] = DEFAULT_START_RANGE,
+                   destination_range: Sequence[float] = DEFAULT_DESTINATION_RANGE,
+                   altitude_range: Sequence[float] = DEFAULT_ALTITUDE_RANGE,
+                   time_points: Sequence[float] = DEFAULT_TIME_POINTS,
                    n_samples: int = DEFAULT_N_SAMPLES,
-                   **flight_parameters) -> TrajectorySet:
+                   **flight_parameters: Any) -> TrajectorySet:
     """Generate the study's swarm dataset.
 
     Implements the dataset of the paper, section 4 (SPEC section 1). The same
@@ -96,8 +130,13 @@ def generate_swarm(n_uavs: int = 500, seed: int = 0, generator: str = "minjerk",
     ----------
     n_uavs : int
         Number of UAVs (paper: 500).
-    seed : int
-        Seed of ``numpy.random.default_rng`` (>= 0).
+    seed : int, numpy.random.Generator or None
+        An int (>= 0) seeds ``numpy.random.SeedSequence``, whose two children
+        draw the waypoints and the flight's gusts and noise: the same int gives
+        the same bytes. A Generator gives two children of its own
+        (``Generator.spawn``: a fresh ``default_rng(s)`` gives the swarm of
+        ``seed=s``, and each further call a new one); None fresh entropy. Only an int is recorded in
+        the metadata (``seed``; otherwise None).
     generator : {'minjerk', 'flight'}
         ``minjerk``: MATLAB ``minjerkpolytraj`` through the waypoints (the
         authors' pipeline). ``flight``: the closed-loop multirotor simulation
@@ -125,7 +164,8 @@ def generate_swarm(n_uavs: int = 500, seed: int = 0, generator: str = "minjerk",
     from .. import __version__
 
     n_uavs = positive_int(n_uavs, "n_uavs")
-    seed = positive_int(seed, "seed", minimum=0)
+    if isinstance(seed, numbers.Integral) and not isinstance(seed, bool):
+        positive_int(seed, "seed", minimum=0)
     generator = choice(generator, "generator", GENERATORS)
     n_samples = positive_int(n_samples, "n_samples", minimum=2)
     tp = np.asarray([real(t, "time_points") for t in time_points])
@@ -134,9 +174,18 @@ def generate_swarm(n_uavs: int = 500, seed: int = 0, generator: str = "minjerk",
     if generator == "minjerk" and flight_parameters:
         raise InputError(f"flight parameters ({', '.join(sorted(flight_parameters))}) "
                          "apply only to generator 'flight'")
-    waypoint_seq, flight_seq = np.random.SeedSequence(seed).spawn(2)
-    waypoints = sample_waypoints(n_uavs, np.random.default_rng(waypoint_seq),
-                                 start_range, destination_range, altitude_range)
+    if generator == "flight":
+        from .flight import flight_parameters as _flight_parameters
+
+        params = _flight_parameters(**flight_parameters)
+    from .._memory import require_memory
+
+    require_memory(swarm_memory(n_uavs, n_samples, generator),
+                   f"generate_swarm: {n_uavs} UAVs x {n_samples} samples ({generator})",
+                   "use fewer UAVs or samples")
+    waypoint_rng, flight_rng, seed = _streams(seed)
+    waypoints = sample_waypoints(n_uavs, waypoint_rng, start_range, destination_range,
+                                 altitude_range)
     reference, times = minimum_jerk_trajectory(waypoints, tp, n_samples)
     metadata = {
         "generator": generator,
@@ -152,9 +201,10 @@ def generate_swarm(n_uavs: int = 500, seed: int = 0, generator: str = "minjerk",
     if generator == "minjerk":
         positions = reference
     else:
-        from .flight import flight_parameters as _flight_parameters, simulate_flight
+        from .flight import simulate_flight
 
-        params = _flight_parameters(**flight_parameters)
-        positions = simulate_flight(waypoints, tp, times, rng=np.random.default_rng(flight_seq), **params)
+        positions = simulate_flight(waypoints, tp, times, rng=flight_rng, **params)
         metadata["flight"] = params
+    for arr in (positions, times, waypoints, tp):
+        arr.setflags(write=False)  # the set takes them over without a copy
     return TrajectorySet(positions, times, waypoints, tp, metadata)

@@ -71,7 +71,8 @@ class TrajectorySet:
         if not isinstance(self.metadata, dict):
             raise InputError(f"metadata must be a dict, got {type(self.metadata).__name__}")
         for name, arr in (("positions", pos), ("times", times), ("waypoints", wp), ("time_points", tp)):
-            arr = np.ascontiguousarray(arr)
+            # a writeable array may be the caller's: copy it rather than freeze theirs
+            arr = np.array(arr, order="C") if arr.flags.writeable else np.ascontiguousarray(arr)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "metadata", json.loads(json.dumps(self.metadata)))
