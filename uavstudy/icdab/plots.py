@@ -1,15 +1,33 @@
 """Figures of chapter 4: collision spheres, where and when collisions happen, avoidance,
 the cascade of the paper's figure A/B, the schedule and the safe-distance sweep.
 
-Imported by the notebooks only, so that the science imports without matplotlib.
+Imported by the notebooks only, so that the science imports without matplotlib. Every
+function that takes paths accepts a TrajectorySet, a path or an array
+(:func:`uavstudy.data.as_positions`); where times are not given, a set's own are used.
 """
 from __future__ import annotations
 
+from typing import Any, Sequence
+
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.patches import Circle
 
+from ..data import TrajectorySet, as_positions, as_trajectories
 from .detection import CollisionReport
+from .strategies import Padding, get_padding
+
+Trajectories = Any  # a TrajectorySet, a path or an array (n_uavs, n_samples, 3)
+
+
+def _clock(data: Trajectories, times: Any, n_samples: int) -> tuple[np.ndarray, str]:
+    """Sample times and the axis label: given, the set's own, or sample indices."""
+    if times is not None:
+        return np.asarray(times, dtype=float), "t (s)"
+    if isinstance(data, (TrajectorySet, str)) or hasattr(data, "__fspath__"):
+        return as_trajectories(data).times, "t (s)"
+    return np.arange(n_samples, dtype=float), "sample"
 
 __all__ = [
     "plot_cascade",
@@ -24,8 +42,10 @@ __all__ = [
 ]
 
 
-def plot_collision_spheres(collision_radius: float, thresholds=(None, 0.5), axes=None):
-    """Two collision spheres (seen in section) at the largest distance each threshold calls a collision."""
+def plot_collision_spheres(collision_radius: float,
+                           thresholds: Sequence[float | None] = (None, 0.5),
+                           axes: Any = None) -> np.ndarray:
+    """Two spheres (in section) at the largest distance each threshold calls a collision."""
     if axes is None:
         _, axes = plt.subplots(1, len(thresholds), figsize=(4.2 * len(thresholds), 3.2))
     axes = np.atleast_1d(axes)
@@ -49,7 +69,8 @@ def plot_collision_spheres(collision_radius: float, thresholds=(None, 0.5), axes
     return axes
 
 
-def plot_collision_samples(report: CollisionReport, n_samples: int, ax=None, label=None):
+def plot_collision_samples(report: CollisionReport, n_samples: int, ax: Axes | None = None,
+                           label: str | None = None) -> Axes:
     """Histogram of collision events over the sample index (when collisions happen)."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3))
@@ -61,8 +82,9 @@ def plot_collision_samples(report: CollisionReport, n_samples: int, ax=None, lab
     return ax
 
 
-def plot_pad_map(positions: np.ndarray, report: CollisionReport, axes=None):
+def plot_pad_map(data: Trajectories, report: CollisionReport, axes: Any = None) -> Any:
     """Take-off and landing points, with the pairs that collide there joined by a line."""
+    positions = as_positions(data, "data")
     if axes is None:
         _, axes = plt.subplots(1, 2, figsize=(10, 4.6))
     last = positions.shape[1] - 1
@@ -82,12 +104,28 @@ def plot_pad_map(positions: np.ndarray, report: CollisionReport, axes=None):
     return axes
 
 
-def plot_padding_array(padding: np.ndarray, collision_radius: float, safe_distance: float, ax=None):
-    """The padding array: the lift applied around the collision sample."""
+def plot_padding_array(padding: np.ndarray | str | Padding, collision_radius: float,
+                       safe_distance: float, ax: Axes | None = None, *, k: int = 5,
+                       times: np.ndarray | None = None, alignment: str = "centred") -> Axes:
+    """The padding: the lift applied around the collision sample.
+
+    ``padding`` is the padding array itself (``2k + 1`` values), or a padding
+    strategy (a registered name or an instance), drawn for a collision in the
+    middle of a path of 201 samples (or of ``times``).
+    """
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 2.8))
-    k = (padding.size - 1) // 2
-    ax.plot(np.arange(-k, k + 1), padding, "o-")
+    if isinstance(padding, np.ndarray):
+        k = (padding.size - 1) // 2
+        offsets, lifts = np.arange(-k, k + 1), padding
+    else:
+        strategy = get_padding(padding)
+        n = 201 if times is None else len(times)
+        samples, lifts = strategy.checked_profile(
+            n // 2, n, height=2.0 * collision_radius + safe_distance, k=k, times=times,
+            alignment=alignment)
+        offsets = samples - n // 2
+    ax.plot(offsets, lifts, "o-")
     ax.axhline(2 * collision_radius + safe_distance, color="0.5", ls=":",
                label=f"2R + safe distance = {2 * collision_radius + safe_distance:g} m")
     ax.set_xlabel("sample offset from the collision")
@@ -96,11 +134,15 @@ def plot_padding_array(padding: np.ndarray, collision_radius: float, safe_distan
     return ax
 
 
-def plot_manoeuvre(before: np.ndarray, after: np.ndarray, uav1: int, uav2: int, sample: int,
-                   times: np.ndarray, threshold: float, half_window: int = 20, axes=None):
+def plot_manoeuvre(before: Trajectories, after: Trajectories, uav1: int, uav2: int, sample: int,
+                   times: np.ndarray | None = None, threshold: float = 1.0,
+                   half_window: int = 20, axes: Any = None) -> Any:
     """One avoidance manoeuvre: altitudes and the pair's distance, before and after."""
     if axes is None:
         _, axes = plt.subplots(1, 2, figsize=(11, 3.4))
+    clock, xlabel = _clock(before, times, as_positions(before, "before").shape[1])
+    before, after = as_positions(before, "before"), as_positions(after, "after")
+    times = clock
     lo, hi = max(sample - half_window, 0), min(sample + half_window + 1, before.shape[1])
     t = times[lo:hi]
     ax = axes[0]
@@ -108,7 +150,7 @@ def plot_manoeuvre(before: np.ndarray, after: np.ndarray, uav1: int, uav2: int, 
     ax.plot(t, after[uav1, lo:hi, 2], color="tab:blue", label=f"UAV1 = {uav1}, after")
     ax.plot(t, after[uav2, lo:hi, 2], color="tab:orange", label=f"UAV2 = {uav2}")
     ax.axvline(times[sample], color="0.6", ls=":")
-    ax.set_xlabel("t (s)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("z (m)")
     ax.legend(fontsize=8)
     ax = axes[1]
@@ -116,26 +158,29 @@ def plot_manoeuvre(before: np.ndarray, after: np.ndarray, uav1: int, uav2: int, 
         d = np.linalg.norm(pos[uav1, lo:hi] - pos[uav2, lo:hi], axis=-1)
         ax.plot(t, d, style, color="tab:purple", label=f"distance, {name}")
     ax.axhline(threshold, color="tab:red", ls=":", label=f"threshold {threshold:g} m")
-    ax.set_xlabel("t (s)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("distance (m)")
     ax.legend(fontsize=8)
     return axes
 
 
-def plot_cascade(before: np.ndarray, example: dict, times: np.ndarray, threshold: float,
-                 labels=("A: small safe distance", "B: large safe distance"),
-                 half_window: int = 15, axes=None):
+def plot_cascade(before: Trajectories, example: dict, times: np.ndarray | None = None,
+                 threshold: float = 1.0,
+                 labels: Sequence[str] = ("A: small safe distance", "B: large safe distance"),
+                 half_window: int = 15, axes: Any = None) -> Any:
     """The paper's figure A/B: one lift clears UAV2; the larger one runs into UAV3.
 
     Top: altitudes; bottom: UAV1's distance to UAV2 and to UAV3 after the lift.
     """
     if axes is None:
         _, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True, sharey="row")
+    times, xlabel = _clock(before, times, as_positions(before, "before").shape[1])
+    before = as_positions(before, "before")
     u1, u2, u3, w = example["uav1"], example["uav2"], example["uav3"], example["sample"]
     lo, hi = max(w - half_window, 0), min(w + half_window + 1, before.shape[1])
     t = times[lo:hi]
-    for col, (after, title) in enumerate(zip((example["small_positions"], example["large_positions"]),
-                                             labels)):
+    pair = (example["small_positions"], example["large_positions"])
+    for col, (after, title) in enumerate(zip(pair, labels)):
         ax = axes[0, col]
         ax.plot(t, before[u1, lo:hi, 2], "--", color="tab:blue", lw=1, label=f"UAV1 = {u1}, before")
         ax.plot(t, after[u1, lo:hi, 2], color="tab:blue", label=f"UAV1 = {u1}, after the lift")
@@ -150,7 +195,7 @@ def plot_cascade(before: np.ndarray, example: dict, times: np.ndarray, threshold
             ax.plot(t, np.linalg.norm(after[u1, lo:hi] - after[other, lo:hi], axis=-1),
                     color=color, label=f"UAV1 to {name}, after")
         ax.axhline(threshold, color="tab:red", ls=":", label=f"threshold {threshold:g} m")
-        ax.set_xlabel("t (s)")
+        ax.set_xlabel(xlabel)
     axes[0, 0].set_ylabel("z (m)")
     axes[1, 0].set_ylabel("distance (m)")
     axes[0, 0].legend(fontsize=7)
@@ -158,7 +203,7 @@ def plot_cascade(before: np.ndarray, example: dict, times: np.ndarray, threshold
     return axes
 
 
-def plot_manipulation_counts(counts: dict, ax=None):
+def plot_manipulation_counts(counts: dict, ax: Axes | None = None) -> Axes:
     """How many UAVs received how many manipulations, one bar series per run."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3))
@@ -173,7 +218,7 @@ def plot_manipulation_counts(counts: dict, ax=None):
     return ax
 
 
-def plot_delay_curves(curves: dict, sample_period: float, ax=None):
+def plot_delay_curves(curves: dict, sample_period: float, ax: Axes | None = None) -> Axes:
     """Colliding pairs of the whole schedule against the delay between batches."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3.2))
@@ -187,12 +232,12 @@ def plot_delay_curves(curves: dict, sample_period: float, ax=None):
     return ax
 
 
-def plot_sweep(table, paper, axes=None):
-    """Our safe-distance sweep against the paper's Table 9."""
+def plot_sweep(table: Any, paper: Any, axes: Any = None) -> Any:
+    """Our safe-distance sweep (:func:`~uavstudy.icdab.sweep_safe_distance`) against Table 9."""
     if axes is None:
         _, axes = plt.subplots(1, 3, figsize=(13, 3.4))
-    cols = (("remaining_pairs", "paper_collisions", "collisions after avoidance"),
-            ("batches", "paper_batches", "batches"),
+    cols = (("n_remaining_pairs", "paper_collisions", "collisions after avoidance"),
+            ("n_batches", "paper_batches", "batches"),
             ("largest_batch", "paper_largest_batch", "largest batch"))
     for ax, (ours, theirs, name) in zip(axes, cols):
         ax.plot(table.index, table[ours], "o-", ms=3, label="this study")
