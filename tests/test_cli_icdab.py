@@ -25,16 +25,29 @@ def _run(capsys, *argv):
 
 def test_json_record(capsys, data_file):
     code, out, err = _run(capsys, "icdab", "--data", data_file, "--json", "--ground", "absent")
-    assert code == 0
+    assert code == 0 and err == ""
     rec = json.loads(out)
-    for key in ("pairs", "uavs", "events"):
-        assert isinstance(rec["detection"][key], int)
-    for key in ("mode", "converged", "manipulations", "remaining_pairs", "batching_list"):
-        assert key in rec["avoidance"]
-    for key in ("batches", "largest", "sizes"):
+    assert list(rec)[:2] == ["schema_version", "data"] and rec["schema_version"] == 1
+    det = rec["detection"]
+    for key in ("n_pairs", "n_uavs", "n_events", "list_count"):
+        assert isinstance(det[key], int)
+    assert det["n_pairs"] == len(det["pairs"]) and det["n_uavs"] == len(det["uavs"])
+    truth = detect_collisions(load_trajectories(data_file), 0.5, method="brute")
+    assert det["pairs"] == truth.pairs.tolist() and det["threshold_m"] == 1.0
+    av = rec["avoidance"]
+    for key in ("mode", "converged", "n_manipulations", "n_remaining_pairs", "batching_list",
+                "tracking_array", "n_listed_uavs"):
+        assert key in av
+    assert av["n_listed_uavs"] == len(av["batching_list"])
+    assert sum(av["tracking_array"]) == av["n_manipulations"]
+    for key in ("n_batches", "largest_batch", "sizes"):
         assert key in rec["batching"] and key in rec["baseline_batching"]
-    assert rec["verification"]["collisions"] == 0 and rec["verification"]["delta"] > 0
-    assert rec["avoidance"]["mode"] == "modified"
+    assert rec["batching"]["n_batched_uavs"] == len(rec["batching"]["batched_uavs"])
+    v = rec["verification"]
+    assert v["n_pairs"] == 0 and v["delay_s"] > 0 and v["safe"] is True
+    assert v["takeoff_makespan_s"] == v["delay_s"] * (rec["batching"]["n_batches"] - 1)
+    assert av["mode"] == "modified" and rec["parameters"]["padding"] == "triangle"
+    assert rec["parameters"]["direction"] == "z"
 
 
 def test_text_output(capsys, data_file):
@@ -42,10 +55,10 @@ def test_text_output(capsys, data_file):
     assert code == 0 and "detection" in out and "batches" in out
 
 
-def test_save_writes_safe_batches(capsys, tmp_path, data_file):
-    code, out, _ = _run(capsys, "icdab", "--data", data_file, "--save", tmp_path, "--json",
-                        "--no-verify")
-    assert code == 0
+def test_out_dir_writes_safe_batches(capsys, tmp_path, data_file):
+    code, out, err = _run(capsys, "icdab", "--data", data_file, "--out-dir", tmp_path, "--json",
+                          "--no-verify")
+    assert code == 0 and err == ""
     after = load_trajectories(tmp_path / "trajectories_after_avoidance.npz")
     record = json.loads((tmp_path / "batches.json").read_text())
     batches = record["batches"]
@@ -54,6 +67,15 @@ def test_save_writes_safe_batches(capsys, tmp_path, data_file):
     for b in batches:  # checked independently, by the brute-force reference
         assert detect_collisions(after.positions[b], 0.5, method="brute").n_pairs == 0
     assert json.loads(out)["batching"]["sizes"] == [len(b) for b in batches]
+    assert json.loads(out)["written_files"] == [str(tmp_path / "trajectories_after_avoidance.npz"),
+                                                str(tmp_path / "batches.json")]
+
+
+def test_save_is_a_deprecated_alias_of_out_dir(capsys, tmp_path, data_file):
+    code, out, err = _run(capsys, "icdab", "--data", data_file, "--save", tmp_path, "--json",
+                          "--no-verify")
+    assert code == 0 and err == "uavstudy: --save is deprecated; use --out-dir\n"
+    assert (tmp_path / "batches.json").is_file()
 
 
 def test_standard_mode_reports_no_convergence(capsys, data_file):
@@ -61,7 +83,8 @@ def test_standard_mode_reports_no_convergence(capsys, data_file):
                         "--budget", "100", "--json", "--no-verify")
     rec = json.loads(out)
     assert code == 0 and rec["avoidance"]["converged"] is False
-    assert rec["avoidance"]["manipulations"] == 100 == sum(rec["avoidance"]["tracking_array"])
+    assert rec["avoidance"]["n_manipulations"] == 100 == sum(rec["avoidance"]["tracking_array"])
+    assert rec["avoidance"]["budget_exhausted"] is True and rec["verification"] is None
     assert len(rec["avoidance"]["tracking_array"]) == 60
 
 
@@ -106,7 +129,7 @@ def _wrong_shape_file(tmp_path):
     (["--budget", "0"], "budget"),
 ])
 def test_bad_values_exit_2_without_writing(capsys, tmp_path, data_file, extra, match):
-    code, out, err = _run(capsys, "icdab", "--data", data_file, "--save", tmp_path, *extra)
+    code, out, err = _run(capsys, "icdab", "--data", data_file, "--out-dir", tmp_path, *extra)
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and match in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
@@ -117,7 +140,7 @@ def test_bad_datasets_exit_2(capsys, tmp_path, maker, match):
     path = maker(tmp_path)
     out_dir = tmp_path / "out"
     out_dir.mkdir()
-    code, out, err = _run(capsys, "icdab", "--data", path, "--save", out_dir)
+    code, out, err = _run(capsys, "icdab", "--data", path, "--out-dir", out_dir)
     assert code == 2 and err.count("\n") == 1 and match in err
     assert list(out_dir.iterdir()) == []
 
@@ -130,10 +153,10 @@ def test_missing_data_file(capsys, tmp_path):
 @pytest.mark.parametrize("where", ["missing", "file", "proc"])
 def test_unwritable_save_folder(capsys, tmp_path, data_file, where):
     target = {"missing": tmp_path / "no" / "such", "file": data_file, "proc": "/proc"}[where]
-    code, out, err = _run(capsys, "icdab", "--data", data_file, "--save", target)
+    code, out, err = _run(capsys, "icdab", "--data", data_file, "--out-dir", target)
     if where == "proc" and code == 0:
         pytest.skip("/proc accepts files on this system")
-    assert code == 2 and out == "" and err.count("\n") == 1 and "--save" in err
+    assert code == 2 and out == "" and err.count("\n") == 1 and "--out-dir" in err
 
 
 def test_sweep_writes_csv(capsys, tmp_path, data_file):
@@ -143,17 +166,20 @@ def test_sweep_writes_csv(capsys, tmp_path, data_file):
     assert code == 0 and out_csv.is_file()
     import pandas as pd
 
-    table = pd.read_csv(out_csv, index_col="safe_distance")
+    table = pd.read_csv(out_csv, index_col="safe_distance_m")
     assert table.index.tolist() == [0.5, 2.3]
-    assert "safe distance" in err  # the progress bar is on standard error
-    assert "remaining_pairs" in out
+    assert err == ""  # standard error is not a terminal here: no progress bar
+    assert "n_remaining_pairs" in out and "delay_s" in table.columns
 
 
 def test_sweep_json(capsys, data_file):
     code, out, _ = _run(capsys, "sweep-safe-distance", "--data", data_file, "--values", "0.5",
                         "--json", "--no-progress", "--no-verify")
-    rows = json.loads(out)["rows"]
-    assert code == 0 and len(rows) == 1 and rows[0]["safe_distance"] == 0.5
+    rec = json.loads(out)
+    rows = rec["rows"]
+    assert code == 0 and len(rows) == 1 == rec["n_rows"] and rows[0]["safe_distance_m"] == 0.5
+    assert {"n_listed_uavs", "n_batches", "largest_batch", "n_remaining_pairs"} <= set(rows[0])
+    assert "delay_s" not in rows[0] and "batching_list" not in rows[0]
 
 
 @pytest.mark.parametrize("values", ["", "0.5,abc", "0.5,-1", "0"])
@@ -170,10 +196,70 @@ def test_help_lists_every_option(capsys):
     out = capsys.readouterr().out
     assert exc.value.code == 0
     for flag in ("--data", "--collision-radius", "--safe-distance", "--limit", "--mode",
-                 "--save", "--json", "--threshold", "--k", "--direction", "--alignment",
-                 "--ground", "--budget"):
+                 "--out-dir", "--json", "--threshold", "--k", "--padding", "--direction",
+                 "--alignment", "--ground", "--budget"):
         assert flag in out
+    assert "--save" not in out  # the old spelling works but is not advertised
     with pytest.raises(SystemExit):
         main(["sweep-safe-distance", "--help"])
     out = capsys.readouterr().out
     assert "--values" in out and "--out" in out
+
+
+def test_the_command_lists_agree_with_the_library():
+    from uavstudy.cli import icdab as cli
+    from uavstudy.icdab import avoidance, direction_names, padding_names, schedule, strategies
+
+    assert cli.MODES == avoidance.MODES and cli.ALIGNMENTS == strategies.ALIGNMENTS
+    assert cli.GROUND_RULES == schedule.GROUND_RULES
+    assert cli.DEFAULT_BUDGET == avoidance.DEFAULT_BUDGET
+    assert set(cli.PADDINGS) <= set(padding_names())
+    assert set(cli.DIRECTIONS) <= set(direction_names())
+    assert cli.DIRECTIONS == avoidance.DIRECTIONS
+
+
+def test_no_progress_bar_off_a_terminal_or_with_json(capsys, data_file, monkeypatch):
+    import sys
+
+    from uavstudy.cli._common import show_progress
+    from uavstudy.cli import build_parser
+
+    args = build_parser().parse_args(["sweep-safe-distance", "--data", str(data_file),
+                                      "--values", "0.5"])
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    assert show_progress(args) is True
+    args.json = True
+    assert show_progress(args) is False
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
+    args.json = False
+    assert show_progress(args) is False
+
+
+def test_a_swarm_too_large_is_refused_from_the_file_header(capsys, data_file, monkeypatch):
+    from uavstudy import _memory
+    from uavstudy.data import trajectory_set
+
+    def no_load(path):
+        raise AssertionError("the file was read")
+
+    monkeypatch.setattr(_memory, "available_memory", lambda *a: 1_000_000)
+    monkeypatch.setattr(trajectory_set, "load_trajectories", no_load)
+    code, out, err = _run(capsys, "icdab", "--data", data_file, "--json")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "ICDAB on 60 UAVs x 201 samples needs about" in err and "MemAvailable" in err
+
+
+def test_a_closed_pipe_ends_quietly(data_file):
+    import subprocess
+    import sys
+
+    # the reader is gone before the record is written: `uavstudy icdab --json | head -c 0`
+    cmd = (f"{sys.executable} -m uavstudy.cli icdab --data {data_file} --json --no-verify "
+           f"| head -c 0; exit ${{PIPESTATUS[0]}}")
+    proc = subprocess.run(cmd, shell=True, executable="/bin/bash", capture_output=True,
+                          text=True, timeout=120)
+    assert proc.stderr == "" and proc.returncode == 0
+    cmd = f"{sys.executable} -m uavstudy.cli icdab --data {data_file} --json | head -c 20"
+    proc = subprocess.run(cmd, shell=True, executable="/bin/bash", capture_output=True,
+                          text=True, timeout=120)
+    assert proc.stdout == '{"schema_version": 1' and proc.stderr == ""

@@ -208,8 +208,8 @@ def test_a_swarm_too_large_for_memory_is_refused_before_work(swarm, monkeypatch)
 
     need = icdab_memory(swarm.n_uavs, swarm.n_samples)
     monkeypatch.setattr(_memory, "available_memory", lambda *a: need - 1)
-    with pytest.raises(InputError, match=r"ICDAB on 70 UAVs x 201 samples needs about "
-                                         r"[0-9.]+ MB of memory, but [0-9.]+ MB is available") as info:
+    message = r"ICDAB on 70 UAVs x 201 samples needs about [0-9.]+ MB of memory, but [0-9.]+ MB"
+    with pytest.raises(InputError, match=message) as info:
         run_icdab(swarm)
     assert "\n" not in str(info.value)
     monkeypatch.setattr(_memory, "available_memory", lambda *a: need)

@@ -79,7 +79,8 @@ def test_an_int_seed_keeps_its_bytes_and_a_generator_is_accepted():
 
 
 def test_sample_waypoints_takes_an_int_or_a_generator():
-    np.testing.assert_array_equal(sample_waypoints(5, 7), sample_waypoints(5, np.random.default_rng(7)))
+    np.testing.assert_array_equal(sample_waypoints(5, 7),
+                                  sample_waypoints(5, np.random.default_rng(7)))
     with pytest.raises(InputError, match="rng must be an int >= 0"):
         sample_waypoints(5, "seven")
 

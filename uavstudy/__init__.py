@@ -2,51 +2,100 @@
 
 *AI Algorithm for Predicting and Optimizing Trajectory of UAV Swarm.*
 The package holds the science; the notebooks of the book tell the story.
+Three wings follow the paper's three contributions: :mod:`uavstudy.data`
+(chapter 1, the swarm's trajectories), :mod:`uavstudy.prediction` (chapters
+2-3, the networks) and :mod:`uavstudy.icdab` (chapter 4, collision handling).
+
+The public names below load lazily (PEP 562): ``import uavstudy`` imports no
+numpy, and each name is imported from its wing on first use, so
+``from uavstudy import run_icdab`` and ``uavstudy.run_icdab`` both work.
 """
-from importlib.metadata import PackageNotFoundError, version
+from __future__ import annotations
 
-try:
-    __version__ = version("uavstudy")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.0.0+unknown"
+import importlib
+from typing import Any
 
-from ._checks import InputError
-from .data import TrajectorySet
-from .data import generate_swarm
-from .data import load_trajectories
-from .data import minimum_jerk_basis
-from .data import minimum_jerk_trajectory
-from .data import sample_waypoints
-from .icdab import detect_collisions
-from .icdab import run_icdab
-from .icdab import smallest_safe_delay
-from .icdab import sweep_safe_distance
-from .prediction import ACTIVATIONS
-from .prediction import fitnet
-from .prediction import get_activation
-from .prediction import regression_metrics
-from .prediction import run_grid
-from .prediction import train_axis
-from .prediction import train_lm
+# public name -> the module that defines it
+_EXPORTS = {
+    "InputError": "uavstudy._checks",
+    # chapter 1: the data
+    "AssumptionWarning": "uavstudy.data",
+    "TrajectorySet": "uavstudy.data",
+    "as_positions": "uavstudy.data",
+    "as_trajectories": "uavstudy.data",
+    "generate_swarm": "uavstudy.data",
+    "has_waypoints": "uavstudy.data",
+    "load_trajectories": "uavstudy.data",
+    "minimum_jerk_basis": "uavstudy.data",
+    "minimum_jerk_trajectory": "uavstudy.data",
+    "sample_waypoints": "uavstudy.data",
+    # chapters 2-3: prediction
+    "ACTIVATIONS": "uavstudy.prediction",  # the paper's eight, the older name of PAPER_ACTIVATIONS
+    "Activation": "uavstudy.prediction",
+    "FitnetRegressor": "uavstudy.prediction",
+    "Network": "uavstudy.prediction",
+    "PAPER_ACTIVATIONS": "uavstudy.prediction",
+    "activation_names": "uavstudy.prediction",
+    "fitnet": "uavstudy.prediction",
+    "get_activation": "uavstudy.prediction",
+    "register_activation": "uavstudy.prediction",
+    "regression_metrics": "uavstudy.prediction",
+    "run_grid": "uavstudy.prediction",
+    "train_axis": "uavstudy.prediction",
+    "train_lm": "uavstudy.prediction",
+    # chapter 4: ICDAB
+    "AvoidanceResult": "uavstudy.icdab",
+    "AwayFromOther": "uavstudy.icdab",
+    "Batches": "uavstudy.icdab",
+    "CollisionReport": "uavstudy.icdab",
+    "Direction": "uavstudy.icdab",
+    "ICDABResult": "uavstudy.icdab",
+    "Padding": "uavstudy.icdab",
+    "ScheduleResult": "uavstudy.icdab",
+    "TrianglePadding": "uavstudy.icdab",
+    "VerticalLift": "uavstudy.icdab",
+    "avoid_collisions": "uavstudy.icdab",
+    "detect_collisions": "uavstudy.icdab",
+    "direction_names": "uavstudy.icdab",
+    "get_direction": "uavstudy.icdab",
+    "get_padding": "uavstudy.icdab",
+    "padding_names": "uavstudy.icdab",
+    "path_lengths": "uavstudy.icdab",
+    "register_direction": "uavstudy.icdab",
+    "register_padding": "uavstudy.icdab",
+    "run_icdab": "uavstudy.icdab",
+    "smallest_safe_delay": "uavstudy.icdab",
+    "sweep_safe_distance": "uavstudy.icdab",
+    "verify_schedule": "uavstudy.icdab",
+}
 
-__all__ = [
-    "ACTIVATIONS",
-    "InputError",
-    "TrajectorySet",
-    "__version__",
-    "detect_collisions",
-    "fitnet",
-    "generate_swarm",
-    "get_activation",
-    "load_trajectories",
-    "minimum_jerk_basis",
-    "minimum_jerk_trajectory",
-    "regression_metrics",
-    "run_grid",
-    "run_icdab",
-    "sample_waypoints",
-    "smallest_safe_delay",
-    "sweep_safe_distance",
-    "train_axis",
-    "train_lm",
-]
+# subpackages and modules reachable as attributes, imported on first use
+_SUBMODULES = ("data", "icdab", "prediction", "paper", "reproduction", "book", "cli")
+
+__all__ = sorted(["__version__", *_EXPORTS])
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("uavstudy")
+    except PackageNotFoundError:  # running from a source tree that is not installed
+        return "0.0.0+unknown"
+
+
+def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        value: Any = _version()
+    elif name in _EXPORTS:
+        value = getattr(importlib.import_module(_EXPORTS[name]), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f"uavstudy.{name}")
+    else:
+        raise AttributeError(f"module 'uavstudy' has no attribute {name!r}")
+    globals()[name] = value  # resolved once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))

@@ -2,13 +2,14 @@
 
 Each command group lives in its own module with a ``register(subparsers)``
 function. Bad input ends with one line on standard error and exit status 2.
+Building the parser imports argparse and the command modules only (no numpy,
+pandas or scipy), so that ``uavstudy --help`` answers at once; each command
+imports the science it needs when it runs.
 """
 from __future__ import annotations
 
 import argparse
 import sys
-
-from .._checks import InputError
 
 # One module per command group, in the order --help lists them.
 COMMAND_GROUPS = (
@@ -22,22 +23,33 @@ COMMAND_GROUPS = (
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line and exit status 2."""
 
-    def error(self, message):  # noqa: D401 - argparse API
+    def error(self, message: str):  # noqa: D401 - argparse API
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+class _Version(argparse.Action):
+    """``--version``: the installed version, looked up only when asked for."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help="show the version and exit"):
+        super().__init__(option_strings, dest, nargs=0, default=default, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from .. import __version__
+
+        parser.exit(0, f"uavstudy {__version__}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """Build the full parser with every command group registered."""
     import importlib
 
-    from .. import __version__
-
     parser = Parser(
         prog="uavstudy",
         description="A reproducible study of Raj, Ahuja and Busnel (2024): UAV swarm "
                     "trajectories, their prediction, and ICDAB collision handling.",
     )
-    parser.add_argument("--version", action="version", version=f"uavstudy {__version__}")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
     for name in COMMAND_GROUPS:
@@ -45,10 +57,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``uavstudy`` console script."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    from .._checks import InputError
+
     try:
         return int(args.func(args) or 0)
     except InputError as exc:

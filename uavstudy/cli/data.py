@@ -1,33 +1,39 @@
-"""``uavstudy generate`` and ``uavstudy info``: the chapter 1 datasets."""
+"""``uavstudy generate`` and ``uavstudy info``: the chapter 1 datasets.
+
+Only argparse and :mod:`._common` at the top: the science is imported inside
+the commands, so that ``uavstudy --help`` answers at once.
+"""
 from __future__ import annotations
 
-from pathlib import Path
+import argparse
 
-import numpy as np
+from ._common import add_json_flag, deprecation, emit_json, float_arg, int_arg
 
-from .._checks import InputError
-from .._io import sha256
-from ._common import add_json_flag, emit_json, float_arg, int_arg
+#: ``uavstudy.data.GENERATORS`` and ``uavstudy.data.FORMATS`` (a test checks they agree).
+GENERATORS = ("minjerk", "flight")
+FORMATS = ("npz", "csv", "mat")
+_FLIGHT_FLAGS = {"wind_gust": "--wind-gust", "sensor_noise": "--sensor-noise"}
 
 
-def register(sub) -> None:
+def register(sub: argparse._SubParsersAction) -> None:
     """Add the data commands to the ``uavstudy`` parser."""
-    from ..data.swarm import GENERATORS
-    from ..data.trajectory_set import FORMATS
-
     p = sub.add_parser(
         "generate", help="generate a swarm dataset",
         description="Generate the swarm's trajectories (SPEC section 1) and write them "
                     "atomically. minjerk is the exact equivalent of the authors' MATLAB "
-                    "minjerkpolytraj pipeline; flight is the closed-loop multirotor simulation.")
+                    "minjerkpolytraj pipeline; flight is the closed-loop multirotor simulation. "
+                    "An existing file is replaced only with --force.")
     p.add_argument("--generator", choices=GENERATORS, default="minjerk",
                    help="trajectory generator (default: minjerk)")
     p.add_argument("--n-uavs", type=int_arg, default=500, metavar="N",
                    help="number of UAVs, a positive integer (default: 500)")
     p.add_argument("--seed", type=int_arg, default=0, metavar="S",
-                   help="seed of numpy.random.default_rng, >= 0 (default: 0)")
-    p.add_argument("--out", required=True, metavar="PATH",
+                   help="seed of the waypoints (and of the flight's gusts and noise), >= 0 "
+                        "(default: 0)")
+    p.add_argument("--out", required=True, metavar="FILE",
                    help="output file; its folder must exist (suffix .npz, .csv or .mat)")
+    p.add_argument("--force", action="store_true",
+                   help="replace --out if it exists (otherwise an existing file is refused)")
     p.add_argument("--format", choices=FORMATS, default=None,
                    help="file format (default: from the suffix of --out, else npz)")
     p.add_argument("--wind-gust", type=float_arg, default=None, metavar="M_PER_S",
@@ -41,36 +47,70 @@ def register(sub) -> None:
         "info", help="summarise a dataset file",
         description="Print a readable summary of a trajectory file (.npz, .csv or the "
                     "authors' .mat layout).")
-    q.add_argument("path", metavar="PATH", help="a trajectory file")
+    q.add_argument("--data", default=None, metavar="PATH",
+                   help="a trajectory file: .npz, .csv or the authors' .mat layout")
+    q.add_argument("path", nargs="?", default=None, help=argparse.SUPPRESS)  # old spelling
     add_json_flag(q)
     q.set_defaults(func=_info)
 
 
-def _generate(args) -> int:
-    from ..data.swarm import generate_swarm
+def _flag_names(exc: Exception, names: dict) -> Exception:
+    """The same error, naming the command-line flag instead of the Python argument."""
+    from .._checks import InputError
 
+    text = str(exc)
+    for arg, flag in names.items():
+        if text.startswith(arg + " "):
+            return InputError(flag + text[len(arg):])
+    return exc
+
+
+def _generate(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .._checks import InputError, positive_int
+    from .._io import sha256
+    from .._memory import require_memory
+    from ..data.swarm import generate_swarm, swarm_memory
+
+    n_uavs = positive_int(args.n_uavs, "--n-uavs")
+    seed = positive_int(args.seed, "--seed", minimum=0)
     out = Path(args.out)
     fmt = args.format or (out.suffix.lstrip(".").lower() if out.suffix else "npz")
-    if fmt not in ("npz", "csv", "mat"):
-        raise InputError(f"cannot tell the format of {str(out)!r}; use a .npz, .csv or .mat suffix or --format")
+    if fmt not in FORMATS:
+        raise InputError(f"cannot tell the format of --out {str(out)!r}; use a .npz, .csv or "
+                         f".mat suffix or --format")
     if not out.parent.is_dir():
-        raise InputError(f"output folder {str(out.parent)!r} does not exist")
+        raise InputError(f"--out folder {str(out.parent)!r} does not exist")
+    if out.is_dir():
+        raise InputError(f"--out {str(out)!r} is a folder; give a file name")
+    if out.exists() and not args.force:
+        raise InputError(f"--out {str(out)!r} exists; pass --force to replace it")
+    require_memory(swarm_memory(n_uavs, generator=args.generator),
+                   f"--n-uavs {n_uavs} ({args.generator})", "ask for fewer UAVs")
     flight = {k: v for k, v in (("wind_gust", args.wind_gust), ("sensor_noise", args.sensor_noise))
               if v is not None}
-    swarm = generate_swarm(args.n_uavs, seed=args.seed, generator=args.generator, **flight)
+    if flight and args.generator != "flight":
+        raise InputError(f"{', '.join(_FLIGHT_FLAGS[k] for k in flight)} apply only to "
+                         f"--generator flight")
+    try:
+        swarm = generate_swarm(n_uavs, seed=seed, generator=args.generator, **flight)
+    except InputError as exc:
+        raise _flag_names(exc, _FLIGHT_FLAGS) from None
     swarm.save(out, format=fmt)
     record = {"n_uavs": swarm.n_uavs, "n_samples": swarm.n_samples, "generator": args.generator,
-              "seed": args.seed, "path": str(out), "sha256": sha256(out)}
+              "seed": seed, "path": str(out), "format": fmt, "sha256": sha256(out)}
     if args.json:
         emit_json(record)
     else:
         print(f"wrote {swarm.n_uavs} UAVs x {swarm.n_samples} samples ({args.generator}, "
-              f"seed {args.seed}) to {out}\nsha256 {record['sha256']}")
+              f"seed {seed}) to {out}\nsha256 {record['sha256']}")
     return 0
 
 
-def summarise(path) -> dict:
-    """A JSON-able summary of a trajectory file."""
+def summarise(path: str) -> dict:
+    """A JSON-able summary of a trajectory file (keys: ``book/json_records.md``)."""
+    from .._io import sha256
     from ..data.trajectory_set import load_trajectories
 
     s = load_trajectories(path)
@@ -82,26 +122,37 @@ def summarise(path) -> dict:
         "n_uavs": s.n_uavs,
         "n_samples": s.n_samples,
         "n_waypoints": int(s.waypoints.shape[1]),
-        "time_span": [float(s.times[0]), float(s.times[-1])],
-        "time_points": s.time_points.tolist(),
-        "bounds": {a: [float(lo[i]), float(hi[i])] for i, a in enumerate("xyz")},
-        "max_altitude": float(pos[:, :, 2].max()),
+        "time_span_s": [float(s.times[0]), float(s.times[-1])],
+        "time_points_s": s.time_points.tolist(),
+        "bounds_m": {a: [float(lo[i]), float(hi[i])] for i, a in enumerate("xyz")},
+        "max_altitude_m": float(pos[:, :, 2].max()),
         "metadata": s.metadata,
     }
 
 
-def _info(args) -> int:
-    info = summarise(args.path)
+def _info(args: argparse.Namespace) -> int:
+    from .._checks import InputError
+
+    if args.path is not None:
+        if args.data is not None:
+            raise InputError("give the file once, as --data PATH")
+        deprecation("info PATH", "info --data PATH")
+        args.data = args.path
+    if args.data is None:
+        raise InputError("--data is required: the trajectory file to summarise")
+    info = summarise(args.data)
     if args.json:
         emit_json(info)
         return 0
     meta = info["metadata"]
+    t0, t1 = info["time_span_s"]
     print(f"{info['path']}")
     print(f"  sha256      {info['sha256']}")
     print(f"  UAVs        {info['n_uavs']}")
-    print(f"  samples     {info['n_samples']} over t = {info['time_span'][0]:g} .. {info['time_span'][1]:g} s")
-    print(f"  waypoints   {info['n_waypoints']} at t = {', '.join(f'{t:g}' for t in info['time_points'])} s")
-    for a, (lo, hi) in info["bounds"].items():
+    print(f"  samples     {info['n_samples']} over t = {t0:g} .. {t1:g} s")
+    print(f"  waypoints   {info['n_waypoints']} at t = "
+          f"{', '.join(f'{t:g}' for t in info['time_points_s'])} s")
+    for a, (lo, hi) in info["bounds_m"].items():
         print(f"  {a} range     {lo:10.3f} .. {hi:10.3f} m")
     print(f"  generator   {meta.get('generator', 'unknown')}")
     for key in sorted(k for k in meta if k != "generator"):

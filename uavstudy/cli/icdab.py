@@ -1,22 +1,32 @@
-"""``uavstudy icdab`` and ``uavstudy sweep-safe-distance``: chapter 4 from the command line."""
+"""``uavstudy icdab`` and ``uavstudy sweep-safe-distance``: chapter 4 from the command line.
+
+Only argparse and :mod:`._common` at the top: the science is imported inside
+the commands, so that ``uavstudy --help`` answers at once.
+"""
 from __future__ import annotations
 
-import json
+import argparse
 from pathlib import Path
 
-from .._checks import InputError
-from ._common import add_json_flag, emit_json, float_arg, int_arg
+from ._common import add_alias, add_json_flag, emit_json, float_arg, int_arg, show_progress
 
 AFTER_AVOIDANCE = "trajectories_after_avoidance.npz"
 BATCHES = "batches.json"
 
+# The library's names, written out so that building the parser imports nothing heavy
+# (tests/test_cli_icdab.py checks that they agree with uavstudy.icdab).
+MODES = ("modified", "standard")
+PADDINGS = ("triangle",)
+DIRECTIONS = ("z", "away")
+ALIGNMENTS = ("centred", "as_coded")
+GROUND_RULES = ("present", "absent")
+DEFAULT_BUDGET = 20_000
 
-def register(sub) -> None:
+
+def register(sub: argparse._SubParsersAction) -> None:
     """Add the ICDAB commands to the ``uavstudy`` parser."""
-    from ..icdab.avoidance import ALIGNMENTS, DEFAULT_BUDGET, DIRECTIONS, MODES
-    from ..icdab.schedule import GROUND_RULES
 
-    def common(p, safe_distance: bool = True):
+    def common(p: argparse.ArgumentParser, safe_distance: bool = True) -> None:
         p.add_argument("--data", required=True, metavar="PATH",
                        help="trajectory file: .npz, .csv or the authors' .mat layout")
         p.add_argument("--collision-radius", type=float_arg, default=0.5, metavar="R",
@@ -32,6 +42,9 @@ def register(sub) -> None:
                        help="manipulations allowed per UAV in modified mode, >= 1 (default: 10)")
         p.add_argument("--k", type=int_arg, default=5, metavar="K",
                        help="half-width of the padding window, samples, >= 1 (default: 5)")
+        p.add_argument("--padding", choices=PADDINGS, default="triangle",
+                       help="shape of a manoeuvre: triangle is the paper's padding array "
+                            "(default: triangle)")
         p.add_argument("--direction", choices=DIRECTIONS, default="z",
                        help="z lifts UAV1 (the paper); away moves it along the 3-D line "
                             "from UAV2 (default: z)")
@@ -51,29 +64,31 @@ def register(sub) -> None:
                     "taking off together), avoid them with the padding array, tracking array "
                     "and batching list, batch the UAVs greedily, and search the smallest delay "
                     "between batches that makes the whole schedule collision-free, checked by "
-                    "detection over all UAVs together.")
+                    "detection over all UAVs together. Collisions are checked at the samples.")
     common(p)
     p.add_argument("--mode", choices=MODES, default="modified",
                    help="modified: at most --limit manipulations per UAV; standard: no limit, "
                         "stops at --budget (default: modified)")
     p.add_argument("--budget", type=int_arg, default=DEFAULT_BUDGET, metavar="N",
-                   help=f"standard mode: stop after N manipulations, >= 1 (default: {DEFAULT_BUDGET})")
-    p.add_argument("--save", default=None, metavar="DIR",
+                   help=f"standard mode: stop after N manipulations, >= 1 "
+                        f"(default: {DEFAULT_BUDGET})")
+    p.add_argument("--out-dir", default=None, metavar="DIR",
                    help=f"existing folder to write {AFTER_AVOIDANCE} (the paths after avoidance) "
                         f"and {BATCHES} (each batch's UAV indices, 0-based)")
+    add_alias(p, "--save", "--out-dir", dest="out_dir", metavar="DIR")
     add_json_flag(p)
     p.set_defaults(func=_icdab)
 
     q = sub.add_parser(
         "sweep-safe-distance", help="ICDAB at several safe distances (the paper's Table 9)",
         description="Run modified ICDAB at every safe distance given and print one row per "
-                    "value: collisions after avoidance, batching-list length, batches, largest "
-                    "batch, manipulations and the smallest safe delay. A progress bar goes to "
-                    "standard error.")
+                    "value: collisions after avoidance, listed UAVs, batches, largest batch, "
+                    "manipulations and the smallest safe delay. On a terminal a progress bar "
+                    "goes to standard error.")
     common(q, safe_distance=False)
     q.add_argument("--values", required=True, metavar="LIST",
                    help="comma-separated safe distances, metres, each > 0 (e.g. 0.5,0.7,1.9)")
-    q.add_argument("--out", default=None, metavar="CSV",
+    q.add_argument("--out", default=None, metavar="FILE",
                    help="also write the table to this CSV file (its folder must exist)")
     q.add_argument("--no-progress", dest="progress", action="store_false",
                    help="no progress bar")
@@ -81,11 +96,11 @@ def register(sub) -> None:
     q.set_defaults(func=_sweep)
 
 
-def _check_common(args) -> None:
+def _check_common(args: argparse.Namespace) -> None:
     """Refuse bad values before any work (one line, exit status 2)."""
     from .._checks import existing_file, positive, positive_int
 
-    existing_file(args.data, "data file")
+    existing_file(args.data, "--data file")
     positive(args.collision_radius, "--collision-radius")
     if args.threshold is not None:
         positive(args.threshold, "--threshold")
@@ -95,9 +110,11 @@ def _check_common(args) -> None:
     positive_int(args.k, "--k")
 
 
-def _writable_folder(path, flag: str) -> Path:
+def _writable_folder(path: str, flag: str) -> Path:
     """An existing folder that a file can really be created in (tried, then removed)."""
     import tempfile
+
+    from .._checks import InputError
 
     folder = Path(path) if str(path) else Path(".")
     if not folder.is_dir():
@@ -106,39 +123,51 @@ def _writable_folder(path, flag: str) -> Path:
         with tempfile.TemporaryFile(dir=folder):
             pass
     except OSError as exc:
-        raise InputError(f"{flag} folder {str(folder)!r} is not writable ({exc.strerror})") from None
+        raise InputError(f"{flag} folder {str(folder)!r} is not writable "
+                         f"({exc.strerror})") from None
     return folder
 
 
-def _icdab(args) -> int:
+def _load_within_memory(path: str):
+    """Load the dataset, after checking that ICDAB on it fits in memory (from the file's header)."""
+    from .._memory import require_memory
+    from ..data.trajectory_set import load_trajectories, trajectory_shape
+    from ..icdab.pipeline import icdab_memory
+
+    shape = trajectory_shape(path)
+    if shape is not None:
+        n, s = shape
+        require_memory(icdab_memory(n, s) + n * s * 3 * 8, f"ICDAB on {n} UAVs x {s} samples")
+    return load_trajectories(path)
+
+
+def _icdab(args: argparse.Namespace) -> int:
+    import json
+
     from .._checks import positive_int
     from .._io import atomic_path
     from ..icdab.pipeline import run_icdab
 
     _check_common(args)
     positive_int(args.budget, "--budget")
-    folder = _writable_folder(args.save, "--save") if args.save is not None else None
-    from ..data import load_trajectories
-
-    swarm = load_trajectories(args.data)
+    folder = _writable_folder(args.out_dir, "--out-dir") if args.out_dir is not None else None
+    swarm = _load_within_memory(args.data)
     result = run_icdab(swarm, args.collision_radius, args.safe_distance, limit=args.limit,
-                       mode=args.mode, k=args.k, direction=args.direction,
+                       mode=args.mode, k=args.k, padding=args.padding, direction=args.direction,
                        alignment=args.alignment, threshold=args.threshold, ground=args.ground,
                        budget=args.budget, verify=args.verify)
-    summary = result.summary()
-    det = result.detection
-    summary["detection"]["pairs_list"] = det.pairs.tolist()
-    summary["detection"]["uav_list"] = det.uavs.tolist()
+    summary = {"data": str(args.data), **result.summary()}
     if folder is not None:
         after = result.after_avoidance()
         record = {"batches": result.batches.as_lists(), "sizes": result.batches.sizes,
                   "free_batch": result.batches.free_batch, "parameters": result.parameters,
                   "data": str(args.data), "n_uavs": swarm.n_uavs}
         # both files go to temporary names and are renamed only when both are written
-        with atomic_path(folder / AFTER_AVOIDANCE) as tmp_npz, atomic_path(folder / BATCHES) as tmp_json:
+        with (atomic_path(folder / AFTER_AVOIDANCE) as tmp_npz,
+              atomic_path(folder / BATCHES) as tmp_json):
             after.save(tmp_npz, format="npz")
             tmp_json.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
-        summary["saved"] = [str(folder / AFTER_AVOIDANCE), str(folder / BATCHES)]
+        summary["written_files"] = [str(folder / AFTER_AVOIDANCE), str(folder / BATCHES)]
     if args.json:
         emit_json(summary)
         return 0
@@ -151,35 +180,37 @@ def _print_text(s: dict) -> None:
                         s["verification"])
     p = s["parameters"]
     print(f"ICDAB on {s['n_uavs']} UAVs: R = {p['collision_radius']:g} m, threshold "
-          f"{p['threshold']:g} m, safe distance {p['safe_distance']:g} m, mode {p['mode']}")
-    print(f"  detection     {d['pairs']} pairs, {d['uavs']} UAVs, {d['events']} events "
-          f"(authors' list count {d['list_count']})")
+          f"{p['threshold']:g} m, safe distance {p['safe_distance']:g} m, mode {p['mode']}, "
+          f"padding {p['padding']}, direction {p['direction']}")
+    print(f"  detection     {d['n_pairs']} pairs, {d['n_uavs']} UAVs, {d['n_events']} events "
+          f"at the samples (authors' list count {d['list_count']})")
     state = "converged" if a["converged"] else (
         "did NOT converge (stopped at the budget of " + f"{a['budget']} manipulations)")
-    print(f"  avoidance     {state}; {a['manipulations']} manipulations on "
-          f"{a['uavs_manipulated']} UAVs (max {a['max_manipulations']} on one)")
-    print(f"                {a['unremovable_pairs']} pairs collide at a fixed take-off/landing "
-          f"sample; {a['remaining_pairs']} pairs still collide; batching list "
-          f"{len(a['batching_list'])} UAVs")
-    print(f"  batching      {b['batches']} batches, largest {b['largest']} (sizes {b['sizes']})")
-    print(f"  baseline      {base['batches']} batches, largest {base['largest']} "
+    print(f"  avoidance     {state}; {a['n_manipulations']} manipulations on "
+          f"{a['n_uavs_manipulated']} UAVs (max {a['max_manipulations_per_uav']} on one)")
+    print(f"                {a['n_unremovable_pairs']} pairs collide at a fixed take-off/landing "
+          f"sample; {a['n_remaining_pairs']} pairs still collide; batching list "
+          f"{a['n_listed_uavs']} UAVs")
+    print(f"  batching      {b['n_batches']} batches, largest {b['largest_batch']} "
+          f"(sizes {b['sizes']})")
+    print(f"  baseline      {base['n_batches']} batches, largest {base['largest_batch']} "
           f"(sizes {base['sizes']})")
-    pi = s["path_increase"]
+    pi = s["path_increase_m"]
     print(f"  path length   +{pi['mean']:.2f} m mean, +{pi['max']:.2f} m max per UAV")
     if v is not None:
         if v["safe"]:
-            print(f"  schedule      safe with {v['delta']:g} s between batches (ground: "
-                  f"{v['ground']}); take-off makespan {v['takeoff_makespan']:g} s")
+            print(f"  schedule      safe at the samples with {v['delay_s']:g} s between batches "
+                  f"(ground: {v['ground']}); take-off makespan {v['takeoff_makespan_s']:g} s")
         else:
             print(f"  schedule      no safe delay found (ground: {v['ground']}); fewest "
-                  f"collisions {v['collisions']} pairs at {v['checked_delay']:g} s; "
-                  f"{v['pad_conflicts']} pairs of pads closer than the threshold")
-    for path in s.get("saved", []):
+                  f"collisions {v['n_pairs']} pairs at {v['checked_delay_s']:g} s; "
+                  f"{v['n_pad_conflicts']} pairs of pads closer than the threshold")
+    for path in s.get("written_files", []):
         print(f"  wrote         {path}")
 
 
 def _parse_values(text: str) -> list:
-    from .._checks import positive
+    from .._checks import InputError, positive
 
     parts = [t.strip() for t in text.split(",") if t.strip()]
     if not parts:
@@ -194,9 +225,11 @@ def _parse_values(text: str) -> list:
     return out
 
 
-def _sweep(args) -> int:
+def _sweep(args: argparse.Namespace) -> int:
+    import json
+
+    from .._checks import InputError
     from .._io import atomic_path
-    from ..data import load_trajectories
     from ..icdab.pipeline import sweep_safe_distance
 
     _check_common(args)
@@ -206,16 +239,18 @@ def _sweep(args) -> int:
         _writable_folder(out.parent, "--out")
         if out.is_dir():
             raise InputError(f"--out {str(out)!r} is a folder; give a CSV file name")
-    swarm = load_trajectories(args.data)
+    swarm = _load_within_memory(args.data)
     table = sweep_safe_distance(swarm, values, args.collision_radius, limit=args.limit, k=args.k,
-                                direction=args.direction, alignment=args.alignment,
-                                threshold=args.threshold, ground=args.ground,
-                                verify=args.verify, progress=args.progress)
+                                padding=args.padding, direction=args.direction,
+                                alignment=args.alignment, threshold=args.threshold,
+                                ground=args.ground, verify=args.verify,
+                                progress=show_progress(args))
     if out is not None:
         with atomic_path(out) as tmp:
             table.to_csv(tmp, float_format="%.6g")
     if args.json:
-        emit_json({"rows": json.loads(table.reset_index().to_json(orient="records")),
+        rows = json.loads(table.reset_index().to_json(orient="records"))
+        emit_json({"data": str(args.data), "n_rows": len(rows), "rows": rows,
                    "out": None if out is None else str(out)})
         return 0
     print(table.to_string(float_format=lambda x: f"{x:.2f}"))

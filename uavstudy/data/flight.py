@@ -267,7 +267,8 @@ def flight_parameters(**overrides) -> dict:
     margin = params["thrust_to_weight"] * math.cos(math.radians(params["max_tilt_deg"]))
     if margin <= 1.0 + _MIN_VERTICAL_FORCE:
         raise InputError(
-            f"thrust_to_weight * cos(max_tilt_deg) must exceed {1 + _MIN_VERTICAL_FORCE:g} so the UAV "
+            f"thrust_to_weight * cos(max_tilt_deg) must exceed {1 + _MIN_VERTICAL_FORCE:g} "
+            f"so the UAV "
             f"can climb at full tilt, got {params['thrust_to_weight']:g} * "
             f"cos({params['max_tilt_deg']:g} deg) = {margin:.3g}")
     return params
@@ -377,7 +378,8 @@ def body_z_axis(roll, pitch) -> np.ndarray:
     >>> body_z_axis(0.0, 0.0).tolist()
     [0.0, -0.0, 1.0]
     """
-    att = np.stack(np.broadcast_arrays(np.asarray(roll, dtype=float), np.asarray(pitch, dtype=float)))
+    att = np.stack(np.broadcast_arrays(np.asarray(roll, dtype=float),
+                                       np.asarray(pitch, dtype=float)))
     flat = att.reshape(2, -1)
     return _body_z(flat, np.empty((3, flat.shape[1]))).reshape((3,) + att.shape[1:])
 
@@ -675,4 +677,5 @@ def simulate_flight_history(waypoints, time_points, sample_times, rng: np.random
     >>> bool(np.allclose(hist["thrust"], 1.5 * GRAVITY)), bool(np.allclose(q[0, -1], [0, 0, 5]))
     (True, True)
     """
-    return _fly(waypoints, time_points, sample_times, rng, flight_parameters(**params), history=True)
+    return _fly(waypoints, time_points, sample_times, rng, flight_parameters(**params),
+                history=True)

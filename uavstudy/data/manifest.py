@@ -62,7 +62,8 @@ def read_manifest(folder) -> list[dict]:
     except FileNotFoundError:
         raise InputError(f"no manifest at {str(path)!r}") from None
     except json.JSONDecodeError as exc:
-        raise InputError(f"corrupt manifest {str(path)!r}: {exc.msg} at line {exc.lineno}") from None
+        raise InputError(f"corrupt manifest {str(path)!r}: {exc.msg} "
+                         f"at line {exc.lineno}") from None
 
 
 def regenerate(entry: dict) -> TrajectorySet:

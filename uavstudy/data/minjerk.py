@@ -210,7 +210,8 @@ def minimum_jerk_pp_coefs(waypoints, time_points) -> np.ndarray:
     rows = []
     for s, T in enumerate(np.diff(tp)):
         scale = np.tile(T ** np.arange(_N_DERIV), 2)
-        coef_tau = _HERMITE_INV @ (scale[:, None] * M[_N_DERIV * s:_N_DERIV * (s + 2)]) @ wp  # (8, dim)
+        block = M[_N_DERIV * s:_N_DERIV * (s + 2)]
+        coef_tau = _HERMITE_INV @ (scale[:, None] * block) @ wp  # (8, dim)
         coef_t = coef_tau / T ** np.arange(_N_COEF)[:, None]
         rows.append(coef_t[::-1].T)
     return np.concatenate(rows, axis=0)

@@ -34,9 +34,11 @@ def _range(value: Any, name: str) -> tuple[float, float]:
     except (TypeError, ValueError) as exc:
         if isinstance(exc, InputError):
             raise
-        raise InputError(f"{name} must be a pair (low, high) of finite numbers, got {value!r}") from None
+        raise InputError(f"{name} must be a pair (low, high) of finite numbers, "
+                         f"got {value!r}") from None
     if not lo <= hi:
-        raise InputError(f"{name} must be a pair (low, high) with low <= high, got ({lo:g}, {hi:g})")
+        raise InputError(f"{name} must be a pair (low, high) with low <= high, "
+                         f"got ({lo:g}, {hi:g})")
     return lo, hi
 
 
@@ -170,7 +172,8 @@ def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0
     n_samples = positive_int(n_samples, "n_samples", minimum=2)
     tp = np.asarray([real(t, "time_points") for t in time_points])
     if tp.size != 3:
-        raise InputError(f"time_points must hold 3 times (start, intermediate, destination), got {tp.size}")
+        raise InputError(f"time_points must hold 3 times (start, intermediate, destination), "
+                         f"got {tp.size}")
     if generator == "minjerk" and flight_parameters:
         raise InputError(f"flight parameters ({', '.join(sorted(flight_parameters))}) "
                          "apply only to generator 'flight'")

@@ -24,7 +24,7 @@ import numpy as np
 from .._checks import InputError, choice, existing_file, finite_array
 from .._io import atomic_path
 
-__all__ = ["TrajectorySet", "load_trajectories", "FORMATS"]
+__all__ = ["TrajectorySet", "load_trajectories", "trajectory_shape", "FORMATS"]
 
 FORMATS = ("npz", "csv", "mat")
 _CSV_TAG = "# uavstudy-metadata: "
@@ -70,7 +70,8 @@ class TrajectorySet:
         tp = finite_array(self.time_points, "time_points", shape=(wp.shape[1],))
         if not isinstance(self.metadata, dict):
             raise InputError(f"metadata must be a dict, got {type(self.metadata).__name__}")
-        for name, arr in (("positions", pos), ("times", times), ("waypoints", wp), ("time_points", tp)):
+        arrays = (("positions", pos), ("times", times), ("waypoints", wp), ("time_points", tp))
+        for name, arr in arrays:
             # a writeable array may be the caller's: copy it rather than freeze theirs
             arr = np.array(arr, order="C") if arr.flags.writeable else np.ascontiguousarray(arr)
             arr.setflags(write=False)
@@ -193,7 +194,8 @@ def load_trajectories(path) -> TrajectorySet:
     path = existing_file(path, "data file")
     fmt = path.suffix.lstrip(".").lower()
     if fmt not in FORMATS:
-        raise InputError(f"cannot read {str(path)!r}: unknown format {fmt!r}; valid: .npz, .csv, .mat")
+        raise InputError(f"cannot read {str(path)!r}: unknown format {fmt!r}; "
+                         f"valid: .npz, .csv, .mat")
     reader = {"npz": _read_npz, "csv": _read_csv, "mat": _read_mat}[fmt]
     try:
         return reader(path)
@@ -202,7 +204,36 @@ def load_trajectories(path) -> TrajectorySet:
     except (OSError, ValueError, KeyError, TypeError, IndexError, zipfile.BadZipFile,
             NotImplementedError, EOFError) as exc:
         detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"cannot read {str(path)!r}: corrupt or not a {fmt} trajectory file ({detail})") from None
+        raise InputError(f"cannot read {str(path)!r}: corrupt or not a {fmt} trajectory file "
+                         f"({detail})") from None
+
+
+def trajectory_shape(path) -> tuple[int, int] | None:
+    """``(n_uavs, n_samples)`` of a trajectory file from its header, without reading the paths.
+
+    For ``.npz`` (the array header) and ``.mat`` (``scipy.io.whosmat``); None
+    for ``.csv`` or a file whose header cannot be read (then loading it says why).
+    """
+    p = Path(path)
+    fmt = p.suffix.lstrip(".").lower()
+    try:
+        if fmt == "npz":
+            with zipfile.ZipFile(p) as zf, zf.open("positions.npy") as fh:
+                version = np.lib.format.read_magic(fh)
+                read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                        else np.lib.format.read_array_header_2_0)
+                shape, _, _ = read(fh)
+            return (int(shape[0]), int(shape[1])) if len(shape) == 3 else None
+        if fmt == "mat":
+            from scipy.io import whosmat
+
+            shapes = {name: shape for name, shape, _ in whosmat(p)}
+            if "X" in shapes and len(shapes["X"]) == 2:
+                samples, uavs = shapes["X"]
+                return int(uavs), int(samples)
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, NotImplementedError, EOFError):
+        return None
+    return None
 
 
 def _read_npz(path: Path) -> TrajectorySet:
@@ -257,10 +288,15 @@ def _read_mat(path: Path) -> TrajectorySet:
         raise InputError(f"not the authors' MATLAB layout (missing {', '.join(missing)})")
     X, Y, Z = (np.asarray(m[k], dtype=float) for k in ("X", "Y", "Z"))
     if not (X.ndim == 2 and X.shape == Y.shape == Z.shape):
-        raise InputError(f"X, Y and Z must be equal 2-D (samples x UAVs), got {X.shape}, {Y.shape}, {Z.shape}")
+        raise InputError(f"X, Y and Z must be equal 2-D (samples x UAVs), "
+                         f"got {X.shape}, {Y.shape}, {Z.shape}")
     positions = np.stack([X.T, Y.T, Z.T], axis=-1)
-    waypoints = np.stack([np.asarray(m[k], dtype=float) for k in ("X_input", "Y_input", "Z_input")], axis=-1)
-    times = np.asarray(m["tsamples"], dtype=float).ravel() if "tsamples" in m else np.arange(X.shape[0], dtype=float)
+    waypoints = np.stack([np.asarray(m[k], dtype=float) for k in ("X_input", "Y_input", "Z_input")],
+                         axis=-1)
+    if "tsamples" in m:
+        times = np.asarray(m["tsamples"], dtype=float).ravel()
+    else:
+        times = np.arange(X.shape[0], dtype=float)
     if "tpts" in m:
         time_points = np.asarray(m["tpts"], dtype=float).ravel()
     else:

@@ -176,8 +176,9 @@ class Padding(ABC):
                 raise InputError(f"padding {self.name!r}: samples must be integers, "
                                  f"got dtype {samples.dtype}")
             if samples.min() < 0 or samples.max() >= n_samples:
+                lo, hi = int(samples.min()), int(samples.max())
                 raise InputError(f"padding {self.name!r}: samples must lie in "
-                                 f"[0, {n_samples - 1}], got {int(samples.min())} .. {int(samples.max())}")
+                                 f"[0, {n_samples - 1}], got {lo} .. {hi}")
             if not np.all(np.isfinite(lifts)):
                 raise InputError(f"padding {self.name!r}: lifts must be finite")
         return samples.astype(np.intp, copy=False), lifts
