@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from ._common import add_alias, add_json_flag, emit_json, float_arg, int_arg, show_progress
 
@@ -110,7 +111,7 @@ def _check_common(args: argparse.Namespace) -> None:
     positive_int(args.k, "--k")
 
 
-def _writable_folder(path: str, flag: str) -> Path:
+def _writable_folder(path: str | Path, flag: str) -> Path:
     """An existing folder that a file can really be created in (tried, then removed)."""
     import tempfile
 
@@ -128,7 +129,7 @@ def _writable_folder(path: str, flag: str) -> Path:
     return folder
 
 
-def _load_within_memory(path: str):
+def _load_within_memory(path: str) -> Any:
     """Load the dataset, after checking that ICDAB on it fits in memory (from the file's header)."""
     from .._memory import require_memory
     from ..data.trajectory_set import load_trajectories, trajectory_shape

@@ -1,5 +1,6 @@
 """Chapter 1: the swarm's trajectories (SPEC section 1)."""
 from .convert import AssumptionWarning
+from .convert import Trajectories
 from .convert import as_positions
 from .convert import as_trajectories
 from .convert import has_waypoints
@@ -18,6 +19,7 @@ __all__ = [
     "FORMATS",
     "GENERATORS",
     "TrajectorySet",
+    "Trajectories",
     "as_positions",
     "as_trajectories",
     "generate_swarm",

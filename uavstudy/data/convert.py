@@ -13,30 +13,38 @@ A :class:`~uavstudy.data.TrajectorySet`, a path to a trajectory file (``.npz``,
 """
 from __future__ import annotations
 
+import os
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING, Union
 
 import numpy as np
 
 from .._checks import InputError, finite_array
 from .trajectory_set import TrajectorySet, load_trajectories
 
-__all__ = ["AssumptionWarning", "as_positions", "as_trajectories", "has_waypoints"]
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+#: What every function that takes trajectories accepts.
+Trajectories = Union[TrajectorySet, str, os.PathLike, "ArrayLike"]
+
+__all__ = ["AssumptionWarning", "Trajectories", "as_positions", "as_trajectories", "has_waypoints"]
 
 
 class AssumptionWarning(UserWarning):
     """An input left something unsaid, and the study assumed a value (stated in the message)."""
 
 
-def _loaded(data):
+def _loaded(data: Trajectories) -> TrajectorySet | None:
     if isinstance(data, TrajectorySet):
         return data
-    if isinstance(data, (str, Path)):
+    if isinstance(data, (str, os.PathLike)):
         return load_trajectories(data)
     return None
 
 
-def as_positions(data, name: str = "positions") -> np.ndarray:
+def as_positions(data: Trajectories, name: str = "positions") -> np.ndarray:
     """Positions of shape ``(n_uavs, n_samples, 3)`` from a set, a path or an array.
 
     Examples
@@ -53,7 +61,7 @@ def as_positions(data, name: str = "positions") -> np.ndarray:
     return finite_array(data, name, shape=(None, None, 3))
 
 
-def as_trajectories(data, *, times=None) -> TrajectorySet:
+def as_trajectories(data: Trajectories, *, times: ArrayLike | None = None) -> TrajectorySet:
     """A :class:`TrajectorySet` from a set, a path or an array of positions.
 
     Parameters

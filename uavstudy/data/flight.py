@@ -168,12 +168,16 @@ Implements the flight-simulation dataset of SPEC section 1 (paper, section 4).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.linalg import expm
 
 from .._checks import InputError, finite_array, real
 from .minjerk import minimum_jerk_basis
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "FLIGHT_DEFAULTS",
@@ -228,7 +232,7 @@ _RANGES = {
 }
 
 
-def flight_parameters(**overrides) -> dict:
+def flight_parameters(**overrides: float) -> dict:
     """Every knob of the flight model, validated, as a JSON-able dict.
 
     Parameters
@@ -277,7 +281,7 @@ def flight_parameters(**overrides) -> dict:
 # --- building blocks ---------------------------------------------------------------
 
 
-def _zoh(A: np.ndarray, B: np.ndarray, dt: float):
+def _zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold discretisation of x' = A x + B u over one step."""
     n, m = A.shape[0], B.shape[1]
     M = np.zeros((n + m, n + m))
@@ -287,7 +291,8 @@ def _zoh(A: np.ndarray, B: np.ndarray, dt: float):
     return E[:n, :n], E[:n, n:]
 
 
-def attitude_loop(frequency: float, damping: float, dt: float):
+def attitude_loop(frequency: float, damping: float,
+                  dt: float) -> tuple[np.ndarray, np.ndarray]:
     """One step of a roll or pitch loop, exact for a command held over the step.
 
     The loop is :math:`\\ddot\\phi = \\omega^2 (\\phi_c - \\phi) - 2\\zeta\\omega\\dot\\phi`
@@ -323,7 +328,7 @@ def attitude_loop(frequency: float, damping: float, dt: float):
     return Phi, Gamma[:, 0]
 
 
-def thrust_loop(time_constant: float, dt: float):
+def thrust_loop(time_constant: float, dt: float) -> tuple[float, float]:
     """One step of the first-order thrust loop :math:`\\dot T = (T_c - T)/\\tau_T`, exact.
 
     Parameters
@@ -360,7 +365,7 @@ def _body_z(att: np.ndarray, out: np.ndarray) -> np.ndarray:
     return out
 
 
-def body_z_axis(roll, pitch) -> np.ndarray:
+def body_z_axis(roll: ArrayLike, pitch: ArrayLike) -> np.ndarray:
     """The body z axis (thrust direction) in the world frame, yaw 0, Z-Y-X Euler angles.
 
     Parameters
@@ -384,7 +389,8 @@ def body_z_axis(roll, pitch) -> np.ndarray:
     return _body_z(flat, np.empty((3, flat.shape[1]))).reshape((3,) + att.shape[1:])
 
 
-def _command(f, tan2_tilt, fz_min, fz_max, cmd, thrust_c, work):
+def _command(f: np.ndarray, tan2_tilt: float, fz_min: float, fz_max: float, cmd: np.ndarray,
+             thrust_c: np.ndarray, work: np.ndarray) -> None:
     """Saturate ``f`` (3, n) in place; write roll, pitch into ``cmd`` (2, n), |f| into ``thrust_c``.
 
     ``work`` is a scratch array of shape (2, 2, n).
@@ -404,7 +410,8 @@ def _command(f, tan2_tilt, fz_min, fz_max, cmd, thrust_c, work):
     np.sqrt(den[0] * den[0] + num[0] * num[0], out=thrust_c)
 
 
-def thrust_vector_command(force, max_tilt: float, max_vertical_force: float):
+def thrust_vector_command(force: ArrayLike, max_tilt: float, max_vertical_force: float
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Saturate a specific-force demand and turn it into roll, pitch and thrust commands.
 
     The vertical part is clipped to ``[0.1 g, max_vertical_force]``, the
@@ -453,7 +460,8 @@ def thrust_vector_command(force, max_tilt: float, max_vertical_force: float):
 # --- the simulation ----------------------------------------------------------------
 
 
-def _check_inputs(waypoints, time_points, sample_times, time_step):
+def _check_inputs(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
+                  time_step: float) -> Any:
     tp = finite_array(time_points, "time_points", ndim=1)
     wp = finite_array(waypoints, "waypoints")
     if wp.ndim != 3 or wp.shape[1] != tp.size or wp.shape[2] != 3:
@@ -476,7 +484,8 @@ def _check_inputs(waypoints, time_points, sample_times, time_step):
     return wp, tp, st, index
 
 
-def _fly(waypoints, time_points, sample_times, rng, params, history=False):
+def _fly(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
+         rng: np.random.Generator, params: dict, history: bool = False) -> Any:
     """Integrate the closed loop; return the records at the samples (and every step)."""
     h = params["time_step"]
     wp, tp, st, sample_index = _check_inputs(waypoints, time_points, sample_times, h)
@@ -517,7 +526,7 @@ def _fly(waypoints, time_points, sample_times, rng, params, history=False):
     thrust_c = np.full(n, g)
     hist = _new_history(n_steps, n) if history else None
 
-    def record(k):
+    def record(k: int) -> None:
         if record_at[k] >= 0:
             out[:, record_at[k]] = p.T
             out_grounded[:, record_at[k]] = grounded
@@ -600,7 +609,7 @@ def _fly(waypoints, time_points, sample_times, rng, params, history=False):
     return out
 
 
-def _new_history(n_steps, n):
+def _new_history(n_steps: int, n: int) -> dict:
     shapes = {"position": (3, n), "velocity": (3, n), "attitude": (2, n), "thrust": (n,),
               "wind": (3, n), "velocity_command": (3, n), "attitude_command": (2, n),
               "thrust_command": (n,)}
@@ -609,8 +618,8 @@ def _new_history(n_steps, n):
     return hist
 
 
-def simulate_flight(waypoints, time_points, sample_times, rng: np.random.Generator,
-                    **params) -> np.ndarray:
+def simulate_flight(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
+                    rng: np.random.Generator, **params: float) -> np.ndarray:
     """Fly every UAV through its waypoints and record its position at the sample times.
 
     Implements the ``flight`` generator of SPEC section 1 (the paper's
@@ -648,8 +657,9 @@ def simulate_flight(waypoints, time_points, sample_times, rng: np.random.Generat
     return _fly(waypoints, time_points, sample_times, rng, flight_parameters(**params))
 
 
-def simulate_flight_history(waypoints, time_points, sample_times, rng: np.random.Generator,
-                            **params):
+def simulate_flight_history(waypoints: ArrayLike, time_points: ArrayLike,
+                            sample_times: ArrayLike, rng: np.random.Generator,
+                            **params: float) -> tuple[np.ndarray, dict]:
     """As :func:`simulate_flight`, and the state and commands at every step (small swarms).
 
     Parameters

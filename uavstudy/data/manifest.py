@@ -7,6 +7,7 @@ arrays and metadata come out identical.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 from .._checks import InputError, writable_dir
@@ -19,7 +20,7 @@ __all__ = ["MANIFEST_NAME", "write_datasets", "read_manifest", "regenerate"]
 MANIFEST_NAME = "MANIFEST.json"
 
 
-def write_datasets(swarms: dict, folder) -> list[dict]:
+def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
     """Save each ``name -> TrajectorySet`` as ``folder/name.npz`` and write the manifest.
 
     Returns
@@ -54,7 +55,7 @@ def _generator_kwargs(meta: dict) -> dict:
     return kwargs
 
 
-def read_manifest(folder) -> list[dict]:
+def read_manifest(folder: str | os.PathLike) -> list[dict]:
     """Read ``folder/MANIFEST.json``."""
     path = Path(folder) / MANIFEST_NAME
     try:
@@ -72,7 +73,7 @@ def regenerate(entry: dict) -> TrajectorySet:
                           **entry["parameters"])
 
 
-def check_folder(folder) -> dict:
+def check_folder(folder: str | os.PathLike) -> dict:
     """Regenerate every manifest entry and compare it with the stored file.
 
     Returns

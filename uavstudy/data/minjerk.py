@@ -18,10 +18,14 @@ from __future__ import annotations
 
 from functools import lru_cache
 from math import factorial
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._checks import InputError, finite_array, positive_int
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "minimum_jerk_basis",
@@ -61,7 +65,7 @@ def _jerk_gram() -> np.ndarray:
 _STATE_COST = _HERMITE_INV.T @ _jerk_gram() @ _HERMITE_INV  # cost of end states, tau-units
 
 
-def _check_time_points(time_points) -> np.ndarray:
+def _check_time_points(time_points: ArrayLike) -> np.ndarray:
     tp = finite_array(time_points, "time_points", ndim=1)
     if tp.size < 2:
         raise InputError(f"time_points must hold at least 2 values, got {tp.size}")
@@ -112,7 +116,8 @@ def _basis(time_points: tuple, sample_times: tuple, derivative: int) -> np.ndarr
     return B
 
 
-def minimum_jerk_basis(time_points, sample_times, derivative: int = 0) -> np.ndarray:
+def minimum_jerk_basis(time_points: ArrayLike, sample_times: ArrayLike,
+                       derivative: int = 0) -> np.ndarray:
     """Linear map from waypoint positions to sampled positions (or derivatives).
 
     Implements the ``minjerkpolytraj`` pipeline of the paper's dataset (section 4).
@@ -147,7 +152,8 @@ def minimum_jerk_basis(time_points, sample_times, derivative: int = 0) -> np.nda
     return _basis(tuple(tp.tolist()), tuple(t.tolist()), derivative)
 
 
-def minimum_jerk_trajectory(waypoints, time_points, n_samples: int, derivative: int = 0):
+def minimum_jerk_trajectory(waypoints: ArrayLike, time_points: ArrayLike, n_samples: int,
+                            derivative: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """MATLAB ``minjerkpolytraj(waypoints.T, time_points, n_samples)`` with default options.
 
     Implements the trajectory generator of the paper's dataset (section 4;
@@ -190,7 +196,7 @@ def minimum_jerk_trajectory(waypoints, time_points, n_samples: int, derivative: 
     return np.matmul(B, wp), times
 
 
-def minimum_jerk_pp_coefs(waypoints, time_points) -> np.ndarray:
+def minimum_jerk_pp_coefs(waypoints: ArrayLike, time_points: ArrayLike) -> np.ndarray:
     """Piecewise-polynomial coefficients in MATLAB ``pp`` layout.
 
     Parameters

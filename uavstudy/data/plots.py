@@ -4,6 +4,8 @@ Imported by the notebooks only, so that the science imports without matplotlib.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -13,7 +15,8 @@ __all__ = ["plot_paths_3d", "plot_top_view", "plot_altitude_profiles", "plot_spe
            "speed_and_acceleration"]
 
 
-def plot_paths_3d(swarm: TrajectorySet, ax=None, color="tab:blue", alpha=0.25, max_uavs=None):
+def plot_paths_3d(swarm: TrajectorySet, ax: Any = None, color: str = "tab:blue",
+                  alpha: float = 0.25, max_uavs: int | None = None) -> Any:
     """All paths in 3-D, start and destination marked (the paper's dataset figure, section 4)."""
     if ax is None:
         ax = plt.figure(figsize=(7, 5.5)).add_subplot(projection="3d")
@@ -29,7 +32,8 @@ def plot_paths_3d(swarm: TrajectorySet, ax=None, color="tab:blue", alpha=0.25, m
     return ax
 
 
-def plot_top_view(swarm: TrajectorySet, ax=None, color="tab:blue", alpha=0.2):
+def plot_top_view(swarm: TrajectorySet, ax: Any = None, color: str = "tab:blue",
+                  alpha: float = 0.2) -> Any:
     """The paths seen from above, with the start and destination areas."""
     if ax is None:
         _, ax = plt.subplots(figsize=(5.5, 5.5))
@@ -44,7 +48,7 @@ def plot_top_view(swarm: TrajectorySet, ax=None, color="tab:blue", alpha=0.2):
     return ax
 
 
-def plot_altitude_profiles(swarms: dict, ax=None, alpha=0.15):
+def plot_altitude_profiles(swarms: dict, ax: Any = None, alpha: float = 0.15) -> Any:
     """Altitude over time of every UAV, one colour per dataset."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3.5))
@@ -57,7 +61,7 @@ def plot_altitude_profiles(swarms: dict, ax=None, alpha=0.15):
     return ax
 
 
-def speed_and_acceleration(swarm: TrajectorySet):
+def speed_and_acceleration(swarm: TrajectorySet) -> tuple[np.ndarray, np.ndarray]:
     """Speed and acceleration magnitude per UAV and sample, by central differences.
 
     Returns
@@ -69,7 +73,7 @@ def speed_and_acceleration(swarm: TrajectorySet):
     return np.linalg.norm(v, axis=2), np.linalg.norm(a, axis=2)
 
 
-def plot_speed_profiles(swarms: dict, axes=None):
+def plot_speed_profiles(swarms: dict, axes: Any = None) -> Any:
     """Median and 5-95 % band of speed and acceleration over time, per dataset."""
     if axes is None:
         _, axes = plt.subplots(1, 2, figsize=(11, 3.5))

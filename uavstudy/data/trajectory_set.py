@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -60,7 +61,7 @@ class TrajectorySet:
     time_points: np.ndarray
     metadata: dict = field(default_factory=dict)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         pos = finite_array(self.positions, "positions", shape=(None, None, 3))
         n_uavs, n_samples, _ = pos.shape
         times = finite_array(self.times, "times", shape=(n_samples,))
@@ -97,7 +98,7 @@ class TrajectorySet:
         """That axis's [start, intermediate, destination], shape (n_uavs, n_waypoints)."""
         return self.waypoints[:, :, "xyz".index(choice(name, "axis", ("x", "y", "z")))]
 
-    def with_positions(self, positions, **metadata) -> "TrajectorySet":
+    def with_positions(self, positions: np.ndarray, **metadata: object) -> "TrajectorySet":
         """A copy with new positions (same times and waypoints) and extra metadata."""
         return TrajectorySet(positions, self.times, self.waypoints, self.time_points,
                              {**self.metadata, **metadata})
@@ -116,7 +117,7 @@ class TrajectorySet:
         return f"TrajectorySet(n_uavs={self.n_uavs}, n_samples={self.n_samples}, generator={gen!r})"
 
     # --- writing --------------------------------------------------------------------
-    def save(self, path, format: str | None = None) -> Path:
+    def save(self, path: str | os.PathLike, format: str | None = None) -> Path:
         """Write the set to ``path`` atomically; the format follows the suffix unless given.
 
         Parameters
@@ -175,7 +176,7 @@ class TrajectorySet:
 
 
 # --- reading ------------------------------------------------------------------------
-def load_trajectories(path) -> TrajectorySet:
+def load_trajectories(path: str | os.PathLike) -> TrajectorySet:
     """Read a trajectory set from ``.npz``, ``.csv`` or the authors' ``.mat`` layout.
 
     Parameters
@@ -208,7 +209,7 @@ def load_trajectories(path) -> TrajectorySet:
                          f"({detail})") from None
 
 
-def trajectory_shape(path) -> tuple[int, int] | None:
+def trajectory_shape(path: str | os.PathLike) -> tuple[int, int] | None:
     """``(n_uavs, n_samples)`` of a trajectory file from its header, without reading the paths.
 
     For ``.npz`` (the array header) and ``.mat`` (``scipy.io.whosmat``); None

@@ -35,15 +35,16 @@ Collisions are checked at the samples (the paper's rule).
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import TYPE_CHECKING, Any, Union
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._checks import InputError, choice, finite_array, positive, positive_int
-from ..data import TrajectorySet, as_positions, as_trajectories
+from .._checks import InputError, choice, positive, positive_int
 from .._display import SummaryDisplay
+from ..data import TrajectorySet, as_positions, as_trajectories
+from ..data.convert import Trajectories
 from .detection import CollisionReport, _sq, detect_collisions, distance_threshold
 from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
                          padding_array, padding_window, strategy_record)
@@ -56,7 +57,6 @@ __all__ = [
     "DIRECTIONS",
     "MODES",
     "AvoidanceResult",
-    "Trajectories",
     "apply_padding",
     "avoid_collisions",
     "avoidance_memory",
@@ -64,9 +64,6 @@ __all__ = [
     "padding_window",
     "path_lengths",
 ]
-
-#: What every function that takes trajectories accepts (see :func:`uavstudy.data.as_trajectories`).
-Trajectories = Union[TrajectorySet, str, Path, np.ndarray, Any]
 
 MODES = ("modified", "standard")
 #: The built-in directions (``uavstudy.icdab.direction_names()`` lists every registered one).
@@ -161,7 +158,7 @@ def avoidance_memory(n_uavs: int, n_samples: int) -> int:
 
 def _paths(data: Trajectories, times: Any, needs_times: bool) -> tuple[np.ndarray, Any]:
     """Positions and, where known, sample times of the input (one input type)."""
-    if isinstance(data, (TrajectorySet, str, Path)) or needs_times or times is not None:
+    if isinstance(data, (TrajectorySet, str, os.PathLike)) or needs_times or times is not None:
         swarm = as_trajectories(data, times=times)
         return swarm.positions, swarm.times
     return as_positions(data, "data"), None
@@ -434,14 +431,14 @@ def _unremovable_pairs(report: CollisionReport, fixed: np.ndarray) -> np.ndarray
 class _FullChecker:
     """Checks one UAV against all others at every sample (any direction of change)."""
 
-    def __init__(self, pos: np.ndarray, thr: float):
+    def __init__(self, pos: np.ndarray, thr: float) -> None:
         self.pos, self.thr2 = pos, thr * thr
 
-    def suspects(self, listed):
+    def suspects(self, listed: np.ndarray) -> Any:
         """UAVs a sweep visits: all, in index order."""
         return range(self.pos.shape[0])
 
-    def first_collision(self, u: int, listed: np.ndarray):
+    def first_collision(self, u: int, listed: np.ndarray) -> tuple[int, int] | None:
         d = self.pos - self.pos[u]
         hit = _sq(d[..., 0], d[..., 1], d[..., 2]) < self.thr2
         hit[u] = False
@@ -452,7 +449,7 @@ class _FullChecker:
         v = int(rows[0])
         return v, int(np.argmax(hit[v]))
 
-    def moved(self, u, samples):
+    def moved(self, u: int, samples: np.ndarray) -> None:
         pass
 
 
@@ -465,7 +462,7 @@ class _ZChecker:
     ``dx*dx + dy*dy + dz*dz``, so the answer is the same as a full check.
     """
 
-    def __init__(self, pos: np.ndarray, thr: float):
+    def __init__(self, pos: np.ndarray, thr: float) -> None:
         self.pos, self.thr2 = pos, thr * thr
         n = pos.shape[0]
         flat = pos.copy()
@@ -485,11 +482,11 @@ class _ZChecker:
         bounds = np.searchsorted(u, np.arange(n + 1))
         self.lo, self.hi = bounds[:-1], bounds[1:]
 
-    def suspects(self, listed):
+    def suspects(self, listed: np.ndarray) -> Any:
         """UAVs a sweep visits: those with a horizontally close neighbour, in index order."""
         return np.flatnonzero(self.hi > self.lo).tolist()
 
-    def first_collision(self, u: int, listed: np.ndarray):
+    def first_collision(self, u: int, listed: np.ndarray) -> tuple[int, int] | None:
         lo, hi = self.lo[u], self.hi[u]
         if lo == hi:
             return None
@@ -501,5 +498,5 @@ class _ZChecker:
             return None
         return int(v[first]), int(smp[first])
 
-    def moved(self, u, samples):
+    def moved(self, u: int, samples: np.ndarray) -> None:
         pass

@@ -20,8 +20,9 @@ import numpy as np
 from .._checks import InputError, choice, positive, positive_int
 from .._display import SummaryDisplay
 from ..data import TrajectorySet, as_trajectories
-from .avoidance import (DEFAULT_BUDGET, MODES, AvoidanceResult, Trajectories, _manoeuvre,
-                        _paths, avoid_collisions, avoidance_memory, path_lengths)
+from ..data.convert import Trajectories
+from .avoidance import (DEFAULT_BUDGET, MODES, AvoidanceResult, _manoeuvre, _paths,
+                        avoid_collisions, avoidance_memory, path_lengths)
 from .batching import (Batches, baseline_batches, clique_bound, conflict_graph, dsatur_batches,
                        icdab_batches)
 from .detection import CollisionReport, detect_collisions, distance_threshold
@@ -142,7 +143,10 @@ class ICDABResult(SummaryDisplay):
         after = {tuple(x) for x in av.remaining.pairs.tolist()}
         inc = self.path_increase()
         nan = math.nan
-        found = sch is not None and sch.delta is not None
+        delta = makespan = mission = nan
+        if sch is not None and sch.delta is not None:
+            delta, makespan = float(sch.delta), float(sch.takeoff_makespan or 0.0)
+            mission = float(sch.mission_makespan or 0.0)
         return {
             **{key: p[key] for key in ("collision_radius", "safe_distance", "threshold", "mode",
                                        "limit", "k", "padding", "direction", "alignment",
@@ -159,9 +163,7 @@ class ICDABResult(SummaryDisplay):
             "largest_batch": self.batches.largest, "baseline_n_batches": self.baseline.n_batches,
             "baseline_largest_batch": self.baseline.largest,
             "safe": bool(sch.safe) if sch is not None else None,
-            "delay_s": float(sch.delta) if found else nan,
-            "takeoff_makespan_s": float(sch.takeoff_makespan) if found else nan,
-            "mission_makespan_s": float(sch.mission_makespan) if found else nan,
+            "delay_s": delta, "takeoff_makespan_s": makespan, "mission_makespan_s": mission,
             "path_increase_mean_m": float(inc.mean()), "path_increase_max_m": float(inc.max()),
         }
 
@@ -454,7 +456,7 @@ def sweep_safe_distance(data: Trajectories, values: Iterable[float],
         raise InputError("values must hold at least one safe distance")
     # check every other parameter once, before the first run
     _strategies(padding, direction)
-    run_kwargs = dict(limit=positive_int(limit, "limit"), k=positive_int(k, "k"),
+    run_kwargs: dict[str, Any] = dict(limit=positive_int(limit, "limit"), k=positive_int(k, "k"),
                       padding=padding, direction=direction,
                       alignment=choice(alignment, "alignment", ALIGNMENTS),
                       threshold=distance_threshold(collision_radius, threshold),

@@ -15,10 +15,9 @@ from matplotlib.axes import Axes
 from matplotlib.patches import Circle
 
 from ..data import TrajectorySet, as_positions, as_trajectories
+from ..data.convert import Trajectories
 from .detection import CollisionReport
 from .strategies import Padding, get_padding
-
-Trajectories = Any  # a TrajectorySet, a path or an array (n_uavs, n_samples, 3)
 
 
 def _clock(data: Trajectories, times: Any, n_samples: int) -> tuple[np.ndarray, str]:
@@ -74,7 +73,8 @@ def plot_collision_samples(report: CollisionReport, n_samples: int, ax: Axes | N
     """Histogram of collision events over the sample index (when collisions happen)."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3))
-    ax.hist(report.events[:, 2], bins=np.arange(0, n_samples + 5, 5), alpha=0.7, label=label)
+    ax.hist(report.events[:, 2], bins=np.arange(0, n_samples + 5, 5).tolist(), alpha=0.7,
+            label=label)
     ax.set_xlabel("sample index")
     ax.set_ylabel("collision events per 5 samples")
     if label:

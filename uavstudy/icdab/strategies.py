@@ -414,7 +414,7 @@ def _register(registry: dict, kind: str, base: type, name: Any, strategy: Any,
     registry[name] = strategy
 
 
-def _lookup(registry: dict, kind: str, base: type, value: Any):
+def _lookup(registry: dict, kind: str, base: type, value: Any) -> Any:
     if isinstance(value, base):
         return value
     if isinstance(value, str):
