@@ -310,3 +310,34 @@ def test_an_interface_without_its_method_cannot_be_made():
 
     with pytest.raises(TypeError):
         Empty()
+
+
+def test_a_padding_longer_than_k_sized_from_the_clock():
+    """The interface a flyable padding needs: a ramp from the sample period, ends fixed."""
+
+    class Ramp(Padding):
+        needs_times = True
+
+        def __init__(self, climb=2.0):  # m/s
+            self.climb = climb
+
+        def profile(self, sample, n_samples, *, height, k, times, alignment):
+            dt = float(times[1] - times[0])
+            ramp = int(np.ceil(height / (self.climb * dt)))  # samples to climb `height`
+            half = ramp + k
+            # keep the whole ramp between take-off and landing: move it, never cut it
+            centre = min(max(sample, half + 1), n_samples - 2 - half)
+            offsets = np.arange(-half, half + 1)
+            lifts = np.clip((half - np.abs(offsets)) * self.climb * dt, 0.0, height)
+            return centre + offsets, lifts
+
+    swarm = _dense_swarm(30, 6)
+    r = avoid_collisions(swarm, 0.5, 1.5, padding=Ramp(), k=2)
+    assert r.log.shape[0] > 0 and r.converged
+    moved = r.positions - swarm.positions
+    np.testing.assert_array_equal(moved[:, [0, -1]], 0.0)
+    # each manoeuvre climbs at most 2 m/s; a UAV moved m times climbs at most 2m m/s more
+    rate = np.abs(np.diff(moved[:, :, 2], axis=1)).max(axis=1)
+    assert np.all(rate <= 2.0 * r.manipulations + 1e-9)
+    samples, _ = Ramp().profile(100, 201, height=2.5, k=2, times=swarm.times, alignment="centred")
+    assert samples.size > 2 * 2 + 1  # longer than the paper's window

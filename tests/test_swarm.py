@@ -119,3 +119,15 @@ def test_the_memory_estimate_is_a_lower_bound_of_the_peak(generator):
     finally:
         tracemalloc.stop()
     assert swarm_memory(300, 201, generator) <= peak <= 3 * swarm_memory(300, 201, generator)
+
+
+def test_the_flight_model_takes_an_int_seed_as_its_generator():
+    from uavstudy.data.flight import simulate_flight
+
+    wp = sample_waypoints(3, 1)
+    st = np.arange(0.0, 201.0, 5.0)
+    a = simulate_flight(wp, [0, 100, 200], st, 4)
+    b = simulate_flight(wp, [0, 100, 200], st, np.random.default_rng(4))
+    np.testing.assert_array_equal(a, b)
+    with pytest.raises(InputError, match="rng must be an int >= 0"):
+        simulate_flight(wp, [0, 100, 200], st, "four")

@@ -173,7 +173,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.linalg import expm
 
-from .._checks import InputError, finite_array, real
+from .._checks import InputError, as_rng, finite_array, real
 from .minjerk import minimum_jerk_basis
 
 if TYPE_CHECKING:
@@ -485,12 +485,12 @@ def _check_inputs(waypoints: ArrayLike, time_points: ArrayLike, sample_times: Ar
 
 
 def _fly(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
-         rng: np.random.Generator, params: dict, history: bool = False) -> Any:
+         rng: int | np.random.Generator | None, params: dict,
+         history: bool = False) -> Any:
     """Integrate the closed loop; return the records at the samples (and every step)."""
     h = params["time_step"]
     wp, tp, st, sample_index = _check_inputs(waypoints, time_points, sample_times, h)
-    if not isinstance(rng, np.random.Generator):
-        raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    rng = as_rng(rng)
     n = wp.shape[0]
     n_steps = int(sample_index[-1])
     g = GRAVITY
@@ -619,7 +619,7 @@ def _new_history(n_steps: int, n: int) -> dict:
 
 
 def simulate_flight(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
-                    rng: np.random.Generator, **params: float) -> np.ndarray:
+                    rng: int | np.random.Generator | None, **params: float) -> np.ndarray:
     """Fly every UAV through its waypoints and record its position at the sample times.
 
     Implements the ``flight`` generator of SPEC section 1 (the paper's
@@ -635,8 +635,9 @@ def simulate_flight(waypoints: ArrayLike, time_points: ArrayLike, sample_times: 
     sample_times : array_like, shape (n_samples,)
         Recording times, seconds, strictly increasing, within the time points,
         each a whole number of ``time_step`` from ``time_points[0]``.
-    rng : numpy.random.Generator
-        Source of the gusts (drawn step by step) and then the sensor noise.
+    rng : int, numpy.random.Generator or None
+        Source of the gusts (drawn step by step) and then the sensor noise (an
+        int seeds ``numpy.random.default_rng``).
     **params
         Flight parameters; see :func:`flight_parameters` (missing keys take
         their defaults).
@@ -658,7 +659,7 @@ def simulate_flight(waypoints: ArrayLike, time_points: ArrayLike, sample_times: 
 
 
 def simulate_flight_history(waypoints: ArrayLike, time_points: ArrayLike,
-                            sample_times: ArrayLike, rng: np.random.Generator,
+                            sample_times: ArrayLike, rng: int | np.random.Generator | None,
                             **params: float) -> tuple[np.ndarray, dict]:
     """As :func:`simulate_flight`, and the state and commands at every step (small swarms).
 

@@ -46,8 +46,9 @@ from .._display import SummaryDisplay
 from ..data import TrajectorySet, as_positions, as_trajectories
 from ..data.convert import Trajectories
 from .detection import CollisionReport, _sq, detect_collisions, distance_threshold
-from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
-                         padding_array, padding_window, strategy_record)
+from .strategies import (ALIGNMENTS, AwayFromOther, Direction, Padding, TrianglePadding,
+                         VerticalLift, get_direction, get_padding, padding_array, padding_window,
+                         strategy_record)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -69,6 +70,7 @@ MODES = ("modified", "standard")
 #: The built-in directions (``uavstudy.icdab.direction_names()`` lists every registered one).
 DIRECTIONS = ("z", "away")
 DEFAULT_BUDGET = 20_000
+_BUILTIN = (TrianglePadding, VerticalLift, AwayFromOther)
 
 
 def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int,
@@ -119,10 +121,21 @@ def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int,
 def _manoeuvre(positions: np.ndarray, uav: int, other: int, sample: int, padding: Padding,
                direction: Direction, height: float, k: int, times: np.ndarray | None,
                alignment: str) -> np.ndarray:
-    """One manoeuvre: the padding's profile along the direction's unit vector."""
-    samples, lifts = padding.checked_profile(sample, positions.shape[1], height=height, k=k,
-                                             times=times, alignment=alignment)
-    unit = direction.checked_unit(positions, uav, other, sample)
+    """One manoeuvre: the padding's profile along the direction's unit vector.
+
+    The answers of a user's strategy are checked; the built-in ones are trusted.
+    """
+    n_samples = positions.shape[1]
+    if type(padding) in _BUILTIN:
+        samples, lifts = padding.profile(sample, n_samples, height=height, k=k, times=times,
+                                         alignment=alignment)
+    else:
+        samples, lifts = padding.checked_profile(sample, n_samples, height=height, k=k,
+                                                 times=times, alignment=alignment)
+    if type(direction) in _BUILTIN:
+        unit = direction.unit(positions, uav, other, sample)
+    else:
+        unit = direction.checked_unit(positions, uav, other, sample)
     if direction.vertical:
         positions[uav, samples, 2] += lifts if unit[2] == 1.0 else lifts * unit[2]
     else:
