@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive, real
+from ._geometry import _cell_pairs, _sq
 
 __all__ = [
     "METHODS",
@@ -260,11 +261,6 @@ def detect_collisions(positions, collision_radius: float = 0.5, times=None, time
 
 
 # --- shared pieces ------------------------------------------------------------------
-def _sq(dx, dy, dz):
-    """Squared distance, always summed in this order so that every method agrees."""
-    return dx * dx + dy * dy + dz * dz
-
-
 def _sorted_events(ev: np.ndarray, n: int, s: int) -> np.ndarray:
     """Events sorted by (i, j, sample[, partner sample]), duplicates removed."""
     ev = np.asarray(ev, dtype=np.int64)
@@ -380,64 +376,22 @@ def _grid_same(pos, thr, act, block_points: int = 400_000):
     return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
 
 
-# the neighbour cells (dx, dy) each point looks at, besides its own cell
-_HALF_NEIGHBOURS = ((1, -1), (1, 0), (1, 1), (0, 1))
-
-
 def _grid_block(pos, thr, act):
     uav, smp, xyz = _points(pos, act)
     if uav.size < 2:
         return np.zeros((0, 3), dtype=np.int64)
     cell = thr * (1.0 + 1e-9)  # a hair wider than the threshold: rounding never skips a cell
-    cx = np.floor(xyz[:, 0] / cell).astype(np.int64)
-    cy = np.floor(xyz[:, 1] / cell).astype(np.int64)
-    cx -= cx.min() - 1  # one empty cell of margin on every side: neighbour keys never wrap
-    cy -= cy.min() - 1
-    nx, ny = int(cx.max()) + 2, int(cy.max()) + 2
-    key = (smp * nx + cx) * ny + cy
-    order = np.argsort(key, kind="stable")
-    key, uav, smp = key[order], uav[order], smp[order]
+    order, blocks = _cell_pairs(smp, xyz[:, 0], xyz[:, 1], cell)
+    uav, smp = uav[order], smp[order]
     x, y, z = (np.ascontiguousarray(xyz[order, c]) for c in range(3))
-    cells, starts, counts = np.unique(key, return_index=True, return_counts=True)
-    ends = starts + counts
-    cell_of = np.repeat(np.arange(cells.size), counts)
-    idx = np.arange(key.size)
     thr2 = thr * thr
     out = []
-    # own cell: each point meets the points after it
-    _expand_and_check(idx, idx + 1, ends[cell_of] - idx - 1, x, y, z, thr2, uav, smp, out)
-    for dx, dy in _HALF_NEIGHBOURS:
-        want = key + dx * ny + dy
-        pos_ = np.searchsorted(cells, want)
-        pos_ = np.minimum(pos_, cells.size - 1)
-        found = cells[pos_] == want
-        first = np.where(found, starts[pos_], 0)
-        count = np.where(found, counts[pos_], 0)
-        _expand_and_check(idx, first, count, x, y, z, thr2, uav, smp, out)
-    return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
-
-
-def _expand_and_check(a_idx, first, count, x, y, z, thr2, uav, smp, out, chunk: int = 4_000_000):
-    """Pairs (a, first[a] + m) for m < count[a], checked exactly; hits appended to ``out``."""
-    keep = count > 0
-    a_idx, first, count = a_idx[keep], first[keep], count[keep]
-    if a_idx.size == 0:
-        return
-    csum = np.cumsum(count)
-    lo = 0
-    while lo < a_idx.size:  # chunks of about ``chunk`` candidate pairs
-        base = csum[lo - 1] if lo else 0
-        hi = int(np.searchsorted(csum, base + chunk, side="right"))
-        hi = max(hi, lo + 1)
-        c = count[lo:hi]
-        a = np.repeat(a_idx[lo:hi], c)
-        offs = np.arange(a.size) - np.repeat(np.cumsum(c) - c, c)
-        b = np.repeat(first[lo:hi], c) + offs
+    for a, b in blocks:
         hit = _sq(x[b] - x[a], y[b] - y[a], z[b] - z[a]) < thr2
         if hit.any():
             ha, hb = a[hit], b[hit]
             out.append(_orient(uav[ha], uav[hb], smp[ha], smp[hb])[:, :3])
-        lo = hi
+    return np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
 
 
 def _kdtree_same(pos, thr, act):

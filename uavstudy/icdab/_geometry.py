@@ -1,0 +1,90 @@
+"""Pieces shared by both time models of collision detection (SPEC section 3).
+
+* :func:`_sq`: the squared distance, always summed in one order, so that every
+  method -- and both time models at the samples -- compute the same bits;
+* :func:`_cell_pairs`: candidate pairs of points from a uniform grid in (x, y),
+  the broad phase of the ``grid`` methods.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# the neighbour cells (dx, dy) each point looks at, besides its own cell
+_HALF_NEIGHBOURS = ((1, -1), (1, 0), (1, 1), (0, 1))
+
+
+def _sq(dx, dy, dz):
+    """Squared distance, always summed in this order so that every method agrees."""
+    return dx * dx + dy * dy + dz * dz
+
+
+def _cell_pairs(group, x, y, cell, chunk: int = 4_000_000):
+    """Candidate pairs from a uniform grid in (x, y), one grid per ``group``.
+
+    Two points of the same group whose (x, y) distance is below their group's
+    ``cell`` lie in the same or in adjacent cells, so each point meets the
+    later points of its own cell and every point of four of its eight
+    neighbour cells (the other four see it from their side). Every such pair is
+    proposed exactly once.
+
+    Parameters
+    ----------
+    group : numpy.ndarray of int, shape (p,)
+        Points meet only points of the same group (a sample, or an interval).
+    x, y : numpy.ndarray, shape (p,)
+    cell : float or numpy.ndarray, shape (p,)
+        Cell width of each point's group (the same for all points of a group).
+    chunk : int
+        Candidate pairs per yielded block (bounds memory).
+
+    Returns
+    -------
+    order : numpy.ndarray of int, shape (p,)
+        The points sorted by cell; the pairs index into this order.
+    blocks : iterator of (numpy.ndarray, numpy.ndarray)
+        Candidate pairs ``(a, b)``, positions in ``order``, unordered.
+    """
+    cx = np.floor(x / cell).astype(np.int64)
+    cy = np.floor(y / cell).astype(np.int64)
+    cx -= cx.min() - 1  # one empty cell of margin on every side: neighbour keys never wrap
+    cy -= cy.min() - 1
+    nx, ny = int(cx.max()) + 2, int(cy.max()) + 2
+    key = (group.astype(np.int64) * nx + cx) * ny + cy
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    cells, starts, counts = np.unique(key, return_index=True, return_counts=True)
+    return order, _blocks(key, cells, starts, counts, ny, chunk)
+
+
+def _blocks(key, cells, starts, counts, ny, chunk):
+    ends = starts + counts
+    cell_of = np.repeat(np.arange(cells.size), counts)
+    idx = np.arange(key.size)
+    # own cell: each point meets the points after it
+    yield from _expand(idx, idx + 1, ends[cell_of] - idx - 1, chunk)
+    for dx, dy in _HALF_NEIGHBOURS:
+        want = key + dx * ny + dy
+        at = np.minimum(np.searchsorted(cells, want), cells.size - 1)
+        found = cells[at] == want
+        first = np.where(found, starts[at], 0)
+        count = np.where(found, counts[at], 0)
+        yield from _expand(idx, first, count, chunk)
+
+
+def _expand(a_idx, first, count, chunk):
+    """Pairs (a, first[a] + m) for m < count[a], in blocks of about ``chunk`` pairs."""
+    keep = count > 0
+    a_idx, first, count = a_idx[keep], first[keep], count[keep]
+    if a_idx.size == 0:
+        return
+    csum = np.cumsum(count)
+    lo = 0
+    while lo < a_idx.size:
+        base = csum[lo - 1] if lo else 0
+        hi = max(int(np.searchsorted(csum, base + chunk, side="right")), lo + 1)
+        c = count[lo:hi]
+        a = np.repeat(a_idx[lo:hi], c)
+        offs = np.arange(a.size) - np.repeat(np.cumsum(c) - c, c)
+        b = np.repeat(first[lo:hi], c) + offs
+        yield a, b
+        lo = hi
