@@ -1,13 +1,24 @@
 """Collision detection with collision spheres (paper section 3.3.1; SPEC section 3).
 
 Every UAV carries a sphere of radius ``R`` (the *collision radius*). Two UAVs
-collide where their positions at the same sample -- more generally at samples
-whose times differ by at most a *time threshold* -- are closer than the
-*distance threshold*, by default ``2R`` (the spheres intersect).
+collide where they come closer than the *distance threshold*, by default
+``2R`` (the spheres intersect). Two time models say where distances are taken
+(``time_model``):
 
-Three implementations give the same answer bit for bit, because each computes
-the squared distance the same way, ``dx*dx + dy*dy + dz*dz``, and compares it
-with ``threshold**2``:
+* ``'samples'`` (the paper's rule, the default): at the samples only -- at the
+  same sample, or more generally at samples whose times differ by at most a
+  *time threshold*. A pair that passes through each other between two samples
+  is not seen.
+* ``'linear'`` (beyond the paper): in continuous time, for straight flight at
+  constant speed between consecutive samples (what a waypoint follower flies).
+  Over each interval the distance of two UAVs has a closed-form minimum
+  (:mod:`.continuous`), so the check is exact, not a finer sampling. An event
+  is then ``(i, j, interval)``, interval ``k`` running from sample ``k`` to
+  ``k + 1``. Every pair found at the samples is found here too.
+
+At the samples, four implementations give the same answer bit for bit,
+because each computes the squared distance the same way,
+``dx*dx + dy*dy + dz*dz``, and compares it with ``threshold**2``:
 
 * ``brute`` -- every pair, every sample: the reference the tests trust;
 * ``sweep`` -- same-sample checks only: the points of each sample sorted by x,
@@ -19,27 +30,38 @@ with ``threshold**2``:
   over (x, y, z, scaled time) proposes candidate pairs, which are then checked
   exactly.
 
-``method="fast"`` picks ``grid`` for same-sample checks (its cost grows with
-the number of close pairs, not with the square of the swarm) and ``kdtree``
-otherwise.
+In continuous time, ``brute`` (every pair, every interval, in closed form) and
+``grid`` (a broad phase over segment midpoints, then the closed form) agree
+bit for bit too.
+
+``method="fast"`` picks ``grid`` for same-sample checks and in continuous time
+(its cost grows with the number of close pairs, not with the square of the
+swarm), and ``kdtree`` otherwise.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive, real
+from .._display import SummaryDisplay
 from ._geometry import _cell_pairs, _sq
+from .continuous import _instant_events, _linear_brute, _linear_grid
 
 __all__ = [
+    "LINEAR_METHODS",
     "METHODS",
+    "TIME_MODELS",
     "CollisionReport",
     "detect_collisions",
     "distance_threshold",
 ]
 
 METHODS = ("fast", "brute", "sweep", "grid", "kdtree")
+LINEAR_METHODS = ("fast", "brute", "grid")
+TIME_MODELS = ("samples", "linear")
 
 
 def distance_threshold(collision_radius: float, threshold: float | None = None) -> float:
@@ -68,20 +90,21 @@ def distance_threshold(collision_radius: float, threshold: float | None = None) 
     return 2.0 * radius if threshold is None else positive(threshold, "threshold")
 
 
-@dataclass(frozen=True, eq=False)
-class CollisionReport:
-    """Every colliding pair of a swarm and the events behind it.
+@dataclass(frozen=True, eq=False, repr=False)
+class CollisionReport(SummaryDisplay):
+    """Every colliding pair of a swarm, the events behind it and each pair's closest approach.
 
     Attributes
     ----------
     pairs : numpy.ndarray, shape (m, 2)
         Colliding pairs ``(i, j)``, ``i < j``, sorted.
     events : numpy.ndarray, shape (e, 3)
-        Collision events ``(i, j, sample)``, sorted; ``sample`` is UAV ``i``'s
-        sample index.
+        Collision events ``(i, j, step)``, sorted. ``step`` is UAV ``i``'s
+        sample (``'samples'``) or the interval from sample ``step`` to
+        ``step + 1`` (``'linear'``).
     partner_samples : numpy.ndarray, shape (e,)
-        UAV ``j``'s sample of each event (equal to ``events[:, 2]`` for
-        same-sample checks).
+        UAV ``j``'s sample (or interval) of each event (equal to
+        ``events[:, 2]`` except with per-UAV clocks or a time threshold).
     n_total : int
         Number of UAVs checked.
     threshold : float
@@ -91,6 +114,16 @@ class CollisionReport:
     time_threshold : float or None
         Largest time difference of two samples that are compared (None: the
         same sample only).
+    time_model : {'samples', 'linear'}
+        Where distances were taken (see the module notes).
+    event_distances : numpy.ndarray, shape (e,)
+        Distance of each event, metres: at the sample (``'samples'``), or the
+        smallest over the interval (``'linear'``).
+    event_times : numpy.ndarray, shape (e,)
+        When that distance occurs, in :attr:`time_unit`.
+    time_unit : {'s', 'samples'}
+        Seconds when the sample times were known, else sample units (sample
+        ``k`` at time ``k``).
     """
 
     pairs: np.ndarray
@@ -100,10 +133,17 @@ class CollisionReport:
     threshold: float
     collision_radius: float
     time_threshold: float | None = None
+    time_model: str = "samples"
+    event_distances: np.ndarray | None = None
+    event_times: np.ndarray | None = None
+    time_unit: str = "samples"
     _uavs: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
         object.__setattr__(self, "_uavs", np.unique(self.pairs).astype(np.int64))
+        for name in ("event_distances", "event_times"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.full(self.events.shape[0], np.nan))
 
     @property
     def uavs(self) -> np.ndarray:
@@ -122,7 +162,7 @@ class CollisionReport:
 
     @property
     def n_events(self) -> int:
-        """Number of collision events (pair, sample)."""
+        """Number of collision events (pair, sample) or (pair, interval)."""
         return int(self.events.shape[0])
 
     @property
@@ -135,13 +175,42 @@ class CollisionReport:
         """
         return int(np.unique(self.pairs[:, 0]).size)
 
+    def _pair_starts(self) -> np.ndarray:
+        key = self.events[:, 0] * self.n_total + self.events[:, 1]
+        return np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+
     def first_samples(self) -> np.ndarray:
-        """Earliest colliding sample of each pair (same order as :attr:`pairs`)."""
+        """Earliest colliding sample (or interval) of each pair (same order as :attr:`pairs`)."""
         if self.n_pairs == 0:
             return np.zeros(0, dtype=np.int64)
-        key = self.events[:, 0] * self.n_total + self.events[:, 1]
-        starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-        return self.events[starts, 2]
+        return self.events[self._pair_starts(), 2]
+
+    def _closest_rows(self) -> np.ndarray:
+        """The event of each pair with the smallest distance (the earliest of equals)."""
+        if self.n_pairs == 0:
+            return np.zeros(0, dtype=np.int64)
+        pid = np.repeat(np.arange(self.n_pairs), np.diff(np.r_[self._pair_starts(), self.n_events]))
+        order = np.lexsort((np.arange(self.n_events), self.event_distances, pid))
+        return order[np.r_[True, pid[order][1:] != pid[order][:-1]]]
+
+    @property
+    def closest_at(self) -> np.ndarray:
+        """Sample (``'samples'``) or interval (``'linear'``) where each pair comes closest."""
+        return self.events[self._closest_rows(), 2]
+
+    @property
+    def closest_times(self) -> np.ndarray:
+        """Time of each pair's closest approach, in :attr:`time_unit`."""
+        return self.event_times[self._closest_rows()]
+
+    @property
+    def closest_distances(self) -> np.ndarray:
+        """Distance of each pair's closest approach, metres.
+
+        In ``'linear'`` the exact minimum over continuous time; in
+        ``'samples'`` the smallest distance at a compared sample.
+        """
+        return self.event_distances[self._closest_rows()]
 
     def adjacency(self) -> list[set]:
         """For every UAV, the set of UAVs it collides with."""
@@ -152,45 +221,99 @@ class CollisionReport:
         return adj
 
     def summary(self) -> dict:
-        """The counts as a JSON-able dict: pairs, uavs, events, list_count."""
-        return {"pairs": self.n_pairs, "uavs": self.n_uavs, "events": self.n_events,
-                "list_count": self.list_count, "threshold": self.threshold,
-                "collision_radius": self.collision_radius, "time_threshold": self.time_threshold}
+        """The counts and settings as a JSON-able dict.
 
-    def __repr__(self) -> str:
-        return (f"CollisionReport(pairs={self.n_pairs}, uavs={self.n_uavs}, events={self.n_events}, "
-                f"list_count={self.list_count}, threshold={self.threshold:g})")
+        Keys: ``n_pairs``, ``n_uavs``, ``n_events``, ``list_count`` (the
+        authors' rule), ``threshold_m``, ``collision_radius_m``,
+        ``time_threshold_s``, ``time_model``.
+        """
+        return {"n_pairs": self.n_pairs, "n_uavs": self.n_uavs, "n_events": self.n_events,
+                "list_count": self.list_count, "threshold_m": self.threshold,
+                "collision_radius_m": self.collision_radius,
+                "time_threshold_s": self.time_threshold, "time_model": self.time_model}
+
+    def to_frame(self):
+        """One row per colliding pair, with its events and its closest approach.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``i, j, n_events``, the first colliding and the closest
+            sample (or interval), the time of closest approach (``_s`` in
+            seconds, ``_samples`` in sample units) and ``closest_distance_m``.
+        """
+        import pandas as pd
+
+        step = "interval" if self.time_model == "linear" else "sample"
+        counts = np.diff(np.r_[self._pair_starts(), self.n_events]) if self.n_pairs else []
+        return pd.DataFrame({
+            "i": self.pairs[:, 0], "j": self.pairs[:, 1],
+            "n_events": np.asarray(counts, dtype=np.int64),
+            f"first_{step}": self.first_samples(),
+            f"closest_{step}": self.closest_at,
+            f"closest_time_{self.time_unit}": self.closest_times,
+            "closest_distance_m": self.closest_distances,
+        })
+
+    def _display_items(self) -> list:
+        items = [("n_pairs", self.n_pairs), ("n_uavs", self.n_uavs), ("n_events", self.n_events),
+                 ("list_count", self.list_count), ("threshold_m", self.threshold),
+                 ("time_model", self.time_model)]
+        if self.n_pairs:
+            items.append(("closest_m", float(self.event_distances.min())))
+        return items
+
+
+def _shared_clock(t: np.ndarray) -> np.ndarray | None:
+    """The one clock of ``times`` when every UAV's row is the same, else None."""
+    if t.ndim == 1:
+        return t
+    return t[0] if np.all(t == t[0]) else None
 
 
 def detect_collisions(positions, collision_radius: float = 0.5, times=None, time_threshold=None, *,
-                      threshold: float | None = None, active=None, method: str = "fast") -> CollisionReport:
-    """Find every colliding pair of UAVs and its collision events.
+                      threshold: float | None = None, active=None, method: str = "fast",
+                      time_model: str = "samples") -> CollisionReport:
+    """Find every colliding pair of UAVs, its collision events and its closest approach.
 
     Implements the geometric check of the paper's section 3.3.1: two UAVs
-    collide at a sample where their collision spheres of radius ``R``
-    intersect, i.e. where their distance is below ``2R`` (or ``threshold``).
+    collide where their collision spheres of radius ``R`` intersect, i.e.
+    where their distance is below ``2R`` (or ``threshold``) -- at the samples
+    (the paper's rule), or, beyond the paper, in continuous time for straight
+    flight between samples (``time_model='linear'``).
 
     Parameters
     ----------
-    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
         Positions of every UAV at every sample, metres.
     collision_radius : float
         Collision-sphere radius ``R``, metres (> 0; paper: 0.5).
     times : array_like, shape (n_samples,) or (n_uavs, n_samples), optional
         Sample times, seconds: one clock shared by all UAVs, or one per UAV.
-        Needed only with ``time_threshold`` or per-UAV clocks. Taken from a
-        TrajectorySet when one is passed.
+        Taken from a TrajectorySet (or file) when one is passed. They match
+        samples only with ``time_threshold`` or per-UAV clocks; otherwise
+        they only give the reported times in seconds. Without them, times are
+        reported in sample units (sample ``k`` at time ``k``).
     time_threshold : float, optional
         Compare samples whose times differ by at most this many seconds
         (>= 0). None compares samples at exactly the same time (the same
-        sample on a shared clock).
+        sample on a shared clock). ``'samples'`` only.
     threshold : float, optional
         Distance threshold, metres (> 0); default ``2 * collision_radius``.
     active : array_like of bool, shape (n_uavs, n_samples), optional
         Samples to take part; inactive samples are ignored (e.g. a UAV not yet
-        in the airspace).
+        in the airspace). In ``'linear'``, an interval takes part for a UAV
+        when both its end samples are active; where two UAVs are both active
+        at a sample but share no interval (one lands as the other takes off),
+        that instant is checked as at the samples.
     method : {'fast', 'brute', 'sweep', 'grid', 'kdtree'}
         Implementation (see the module notes); all give identical results.
+        ``'linear'`` offers ``'fast'``, ``'brute'`` and ``'grid'``.
+    time_model : {'samples', 'linear'}
+        ``'samples'``: distances at the samples (the paper's rule).
+        ``'linear'``: exact in continuous time for straight flight between
+        consecutive samples; needs one clock shared by all UAVs, strictly
+        increasing, at least 2 samples, and no ``time_threshold``.
 
     Returns
     -------
@@ -204,32 +327,45 @@ def detect_collisions(positions, collision_radius: float = 0.5, times=None, time
     ([[0, 1]], 2)
     >>> detect_collisions(p, 0.5, threshold=0.5).n_pairs
     0
+
+    Two UAVs swap places between two samples: 4 m apart at both, they meet
+    halfway, which only the continuous-time check sees.
+
+    >>> q = np.zeros((2, 2, 3)); q[0, :, 0] = [0.0, 4.0]; q[1, :, 0] = [4.0, 0.0]
+    >>> detect_collisions(q, 0.5).n_pairs
+    0
+    >>> r = detect_collisions(q, 0.5, time_model="linear")
+    >>> r.events.tolist(), r.closest_times.tolist(), r.closest_distances.tolist()
+    ([[0, 1, 0]], [0.5], [0.0])
     """
-    times_given = times
-    if hasattr(positions, "positions") and hasattr(positions, "times"):
-        if times is None:
-            times_given = positions.times if time_threshold is not None else None
-        positions = positions.positions
-    pos = finite_array(positions, "positions", shape=(None, None, 3))
+    from ..data import TrajectorySet, as_positions, as_trajectories
+
+    time_model = choice(time_model, "time_model", TIME_MODELS)
+    set_times = None
+    if isinstance(positions, (TrajectorySet, str, Path)):
+        swarm = as_trajectories(positions)
+        positions, set_times = swarm.positions, swarm.times
+    pos = as_positions(positions)
     n, s, _ = pos.shape
     thr = distance_threshold(collision_radius, threshold)
     radius = float(collision_radius)
     method = choice(method, "method", METHODS)
+    linear = time_model == "linear"
     if time_threshold is not None:
         time_threshold = real(time_threshold, "time_threshold", minimum=0.0)
-        if times_given is None:
+        if linear:
+            raise InputError("time_threshold works with time_model='samples' only; 'linear' "
+                             "compares UAVs at the same instant, on one shared clock")
+        if times is None and set_times is None:
             raise InputError("time_threshold needs the sample times (times=...)")
-    clock = None
-    if times_given is not None:
-        t = finite_array(times_given, "times")
-        if t.shape == (s,):
-            clock = np.broadcast_to(t, (n, s))
-        elif t.shape == (n, s):
-            clock = t
-        else:
+    given = times if times is not None else set_times
+    clock = report_clock = None
+    if given is not None:
+        t = finite_array(given, "times")
+        if t.shape not in ((s,), (n, s)):
             raise InputError(f"times must have shape ({s},) or ({n}, {s}), got {t.shape}")
-        if t.ndim == 1 and time_threshold is None:
-            clock = None  # one shared clock, exact times: the same sample
+        report_clock = t
+        clock = None if t.ndim == 1 and time_threshold is None else np.broadcast_to(t, (n, s))
     if active is not None:
         act = np.asarray(active)
         if act.shape != (n, s) or act.dtype != bool:
@@ -237,6 +373,8 @@ def detect_collisions(positions, collision_radius: float = 0.5, times=None, time
                              f"{act.dtype} {act.shape}")
     else:
         act = None
+    if linear:
+        return _detect_linear(pos, thr, radius, act, method, report_clock)
     same_sample = clock is None
     if method == "fast":
         method = "grid" if same_sample else "kdtree"
@@ -254,10 +392,52 @@ def detect_collisions(positions, collision_radius: float = 0.5, times=None, time
         ev4 = impl(pos, thr, clock, time_threshold, act)
         ev4 = _sorted_events(ev4, n, s)
         ev, partner = ev4[:, :3], ev4[:, 3].copy()
-    pairs = _pairs_of(ev, n)
-    return CollisionReport(pairs=pairs, events=np.ascontiguousarray(ev), partner_samples=partner,
-                           n_total=n, threshold=thr, collision_radius=radius,
-                           time_threshold=time_threshold)
+    # the distance of each event at its samples, and when (UAV i's sample time)
+    d = pos[ev[:, 1], partner] - pos[ev[:, 0], ev[:, 2]]
+    dist = np.sqrt(_sq(d[:, 0], d[:, 1], d[:, 2]))
+    if report_clock is None:
+        when, unit = ev[:, 2].astype(float), "samples"
+    else:
+        when, unit = np.broadcast_to(report_clock, (n, s))[ev[:, 0], ev[:, 2]].astype(float), "s"
+    return CollisionReport(pairs=_pairs_of(ev, n), events=np.ascontiguousarray(ev),
+                           partner_samples=partner, n_total=n, threshold=thr,
+                           collision_radius=radius, time_threshold=time_threshold,
+                           event_distances=dist, event_times=when, time_unit=unit)
+
+
+def _detect_linear(pos, thr, radius, act, method, report_clock) -> CollisionReport:
+    """Continuous time: every interval of every pair, exact for straight flight."""
+    n, s, _ = pos.shape
+    if method not in LINEAR_METHODS:
+        raise InputError(f"method {method!r} checks the samples only; with time_model='linear' "
+                         f"use one of: {', '.join(LINEAR_METHODS)}")
+    if s < 2:
+        raise InputError(f"time_model='linear' needs at least 2 samples (straight flight between "
+                         f"them), got {s}")
+    t = None
+    if report_clock is not None:
+        t = _shared_clock(report_clock)
+        if t is None:
+            raise InputError("time_model='linear' needs one clock shared by all UAVs; per-UAV "
+                             "clocks are checked at the samples only (time_model='samples')")
+        if np.any(np.diff(t) <= 0):
+            raise InputError("times must be strictly increasing for time_model='linear'")
+    brute = method == "brute"
+    impl, at_sample = (_linear_brute, _brute_same) if brute else (_linear_grid, _grid_same)
+    parts = [impl(pos, thr, act), _instant_events(pos, thr, act, at_sample)]
+    ev, sq, u = (np.concatenate([p[c] for p in parts]) for c in range(3))
+    key = (ev[:, 0] * n + ev[:, 1]) * s + ev[:, 2]
+    order = np.argsort(key, kind="stable")
+    ev, sq, u = ev[order], sq[order], u[order]
+    k = ev[:, 2]
+    if t is None:
+        when, unit = k + u, "samples"
+    else:
+        when, unit = np.where(u == 1.0, t[k + 1], t[k] + u * (t[k + 1] - t[k])), "s"
+    return CollisionReport(pairs=_pairs_of(ev, n), events=np.ascontiguousarray(ev, dtype=np.int64),
+                           partner_samples=k.copy(), n_total=n, threshold=thr,
+                           collision_radius=radius, time_model="linear",
+                           event_distances=np.sqrt(sq), event_times=when, time_unit=unit)
 
 
 # --- shared pieces ------------------------------------------------------------------
