@@ -116,3 +116,83 @@ def test_conflict_graph_subset():
 def test_bad_batching_list():
     with pytest.raises(InputError, match="batching_list"):
         icdab_batches(np.zeros((3, 4, 3)), [5], 0.5)
+
+
+# --- continuous time (time_model="linear") ---------------------------------------------
+def _linear_pairs(positions, members):
+    return detect_collisions(positions[members], 0.5, method="brute", time_model="linear").n_pairs
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_icdab_batches_linear_have_no_conflict_in_continuous_time(seed):
+    # a sparser swarm than _swarm's: a large free batch, where the samples can miss conflicts
+    s = generate_swarm(120, seed=seed, start_range=(10, 40), destination_range=(60, 90))
+    r = avoid_collisions(s, 0.5, 0.5)
+    at_samples = icdab_batches(r.positions, r.batching_list, 0.5)
+    linear = icdab_batches(r.positions, r.batching_list, 0.5, time_model="linear")
+    assert at_samples.time_model == "samples" and linear.time_model == "linear"
+    members = np.concatenate(linear.batches)
+    assert sorted(members.tolist()) == list(range(s.n_uavs))
+    for b in linear.batches:
+        assert _linear_pairs(r.positions, b) == 0
+    # the extra UAVs were off the list, and are what separates the two free batches
+    extra = set(linear.extra_listed)
+    assert bool(extra) == (seed != 3)  # seeds 1 and 2 have conflicts the samples miss
+    assert not extra & set(r.batching_list)
+    assert set(at_samples.batches[0].tolist()) - set(linear.batches[0].tolist()) == extra
+    # the paper's rule at the samples is unchanged: the greedy batches of the list
+    assert at_samples.extra_listed == ()
+    groups = [g.tolist() for g in at_samples.batches[1:]]
+    adj = detect_collisions(r.positions, 0.5).adjacency()
+    listed = set(r.batching_list)
+    sub = [a & listed if u in listed else set() for u, a in enumerate(adj)]
+    assert groups == greedy_batches(r.batching_list, sub)
+
+
+def test_icdab_batches_linear_moves_the_later_uav_of_an_unseen_crossing():
+    p = np.zeros((4, 2, 3))
+    p[:, :, 1] = np.array([0.0, 0.0, 20.0, 40.0])[:, None]
+    p[0, :, 0] = [0.0, 3.0]  # UAVs 0 and 1 swap places between the samples
+    p[1, :, 0] = [3.0, 0.0]
+    b = icdab_batches(p, [], 0.5)
+    assert b.n_batches == 1 and b.extra_listed == ()
+    b = icdab_batches(p, [], 0.5, time_model="linear")
+    assert b.extra_listed == (1,) and b.as_lists() == [[0, 2, 3], [1]]
+
+
+def test_baseline_batches_linear():
+    s = _swarm(80, 2)
+    rep = detect_collisions(s, 0.5, time_model="linear")
+    b = baseline_batches(s, 0.5, time_model="linear")
+    assert set(detect_collisions(s, 0.5).uavs.tolist()) <= set(rep.uavs.tolist())
+    for members in b.batches:
+        assert _linear_pairs(s.positions, members) == 0
+    groups = [g.tolist() for g in b.batches[int(b.free_batch):]]
+    assert groups == greedy_batches(rep.uavs.tolist(), rep.adjacency())
+    assert baseline_batches(s, 0.5, report=rep, time_model="linear").as_lists() == b.as_lists()
+    with pytest.raises(InputError, match="report was made with time_model='linear'"):
+        baseline_batches(s, 0.5, report=rep)
+
+
+def test_batches_frame_and_display():
+    p = np.zeros((3, 2, 3))
+    p[1, :, 0] = 0.5
+    p[2, :, 0] = 9.0
+    b = baseline_batches(p, 0.5)
+    f = b.to_frame()
+    assert f.index.name == "batch" and f["n_uavs"].tolist() == [1, 1, 1]
+    assert f["free"].tolist() == [True, False, False] and f["uavs"].tolist() == [[2], [0], [1]]
+    assert "\n" not in repr(b) and "n_batches=3" in repr(b) and "<table>" in b._repr_html_()
+    assert b.summary() == {"batches": 3, "largest": 1, "sizes": [1, 1, 1], "time_model": "samples"}
+
+
+def test_batching_accepts_a_path_and_refuses_other_objects(tmp_path):
+    s = _swarm(30, 1)
+    path = tmp_path / "s.npz"
+    s.save(path)
+    assert baseline_batches(path, 0.5).as_lists() == baseline_batches(s, 0.5).as_lists()
+    r = avoid_collisions(s, 0.5, 0.5)
+    with pytest.raises(InputError, match="TrajectorySet"):
+        icdab_batches(r, r.batching_list, 0.5)  # an AvoidanceResult is not a set of paths
+    with pytest.raises(InputError, match="time_model"):
+        icdab_batches(s, [], 0.5, time_model="cubic")

@@ -21,8 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import InputError, finite_array
-from .detection import CollisionReport, detect_collisions, distance_threshold
+from .._checks import InputError, choice
+from ..data import as_positions
+from .._display import SummaryDisplay
+from .detection import TIME_MODELS, CollisionReport, detect_collisions, distance_threshold
 
 __all__ = [
     "Batches",
@@ -35,8 +37,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
-class Batches:
+@dataclass(frozen=True, eq=False, repr=False)
+class Batches(SummaryDisplay):
     """A partition of UAVs into take-off batches, launched in this order.
 
     Attributes
@@ -48,11 +50,20 @@ class Batches:
         (not on the batching list, or involved in no collision).
     method : str
         How the batches were made.
+    time_model : {'samples', 'linear'}
+        The time model of the collision checks behind them: no two UAVs of a
+        batch conflict in that model (:func:`.detection.detect_collisions`).
+    extra_listed : tuple of int
+        UAVs the batching list did not name that were batched because they
+        conflict with another UAV off the list in this time model (ICDAB
+        batching in ``'linear'`` only; see :func:`icdab_batches`).
     """
 
     batches: tuple
     free_batch: bool
     method: str
+    time_model: str = "samples"
+    extra_listed: tuple = ()
 
     @property
     def n_batches(self) -> int:
@@ -83,11 +94,28 @@ class Batches:
         return [[int(u) for u in b] for b in self.batches]
 
     def summary(self) -> dict:
-        """``{batches, largest, sizes}`` as JSON-able values."""
-        return {"batches": self.n_batches, "largest": self.largest, "sizes": self.sizes}
+        """``{batches, largest, sizes, time_model}`` as JSON-able values."""
+        return {"batches": self.n_batches, "largest": self.largest, "sizes": self.sizes,
+                "time_model": self.time_model}
 
-    def __repr__(self) -> str:
-        return f"Batches(n_batches={self.n_batches}, largest={self.largest}, method={self.method!r})"
+    def to_frame(self):
+        """One row per batch, in launch order: its size, whether it is the free batch, its UAVs.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Indexed by ``batch``; columns ``n_uavs``, ``free`` and ``uavs``
+            (a list of UAV indices).
+        """
+        import pandas as pd
+
+        rows = [{"batch": b, "n_uavs": int(m.size), "free": bool(self.free_batch and b == 0),
+                 "uavs": [int(u) for u in m]} for b, m in enumerate(self.batches)]
+        return pd.DataFrame(rows, columns=["batch", "n_uavs", "free", "uavs"]).set_index("batch")
+
+    def _display_items(self) -> list:
+        return [("n_batches", self.n_batches), ("largest", self.largest), ("sizes", self.sizes),
+                ("method", self.method), ("time_model", self.time_model)]
 
 
 def greedy_batches(order, adjacency) -> list:
@@ -132,14 +160,14 @@ def greedy_batches(order, adjacency) -> list:
     return batches
 
 
-def _adjacency_within(positions: np.ndarray, uavs, thr: float) -> list:
+def _adjacency_within(positions: np.ndarray, uavs, thr: float, time_model: str) -> list:
     """Conflicts among ``uavs`` only (detection on that subset)."""
     uavs = np.asarray(sorted(set(int(u) for u in uavs)), dtype=np.int64)
     n = positions.shape[0]
     adj = [set() for _ in range(n)]
     if uavs.size < 2:
         return adj
-    rep = detect_collisions(positions[uavs], 0.5 * thr, threshold=thr)
+    rep = detect_collisions(positions[uavs], 0.5 * thr, threshold=thr, time_model=time_model)
     for a, b in rep.pairs.tolist():
         i, j = int(uavs[a]), int(uavs[b])
         adj[i].add(j)
@@ -147,48 +175,78 @@ def _adjacency_within(positions: np.ndarray, uavs, thr: float) -> list:
     return adj
 
 
-def _check_positions(positions):
-    if hasattr(positions, "positions"):
-        positions = positions.positions
-    return finite_array(positions, "positions", shape=(None, None, 3))
+def _off_list_conflicts(positions: np.ndarray, off: np.ndarray, thr: float,
+                        time_model: str) -> list:
+    """UAVs off the list to batch so that the rest of them conflict with none of each other.
+
+    For each conflicting pair among them, in order, the later-indexed UAV
+    unless one of the two is taken already.
+    """
+    if off.size < 2:
+        return []
+    rep = detect_collisions(positions[off], 0.5 * thr, threshold=thr, time_model=time_model)
+    taken: set = set()
+    for a, b in rep.pairs.tolist():
+        if a not in taken and b not in taken:
+            taken.add(b)
+    return [int(off[u]) for u in sorted(taken)]
 
 
 def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
-                  threshold: float | None = None) -> Batches:
+                  threshold: float | None = None, *, time_model: str = "samples") -> Batches:
     """ICDAB batching: the UAVs off the batching list fly first, as one batch.
 
     Paper section 3.3.3. The batching list's UAVs are then batched greedily,
     in list order, using the collisions among them on ``positions`` (the
-    paths after avoidance).
+    paths after avoidance), in the chosen time model.
+
+    The paper's rule takes the UAVs off the list to be free of collisions,
+    which avoidance ensures at the samples. In continuous time
+    (``time_model='linear'``, beyond the paper) some of them may still
+    conflict; for each such pair the later-indexed UAV (unless the other is
+    taken already) is appended to the list, in index order, and recorded in
+    :attr:`Batches.extra_listed`. So no two UAVs of any batch conflict in the
+    chosen time model.
 
     Parameters
     ----------
-    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
     batching_list : sequence of int
     collision_radius : float
     threshold : float, optional
         Distance threshold; default ``2R``.
+    time_model : {'samples', 'linear'}
+        Conflicts at the samples (the paper's rule) or in continuous time for
+        straight flight between samples.
 
     Returns
     -------
     Batches
     """
-    pos = _check_positions(positions)
+    pos = as_positions(positions)
     n = pos.shape[0]
     thr = distance_threshold(collision_radius, threshold)
+    time_model = choice(time_model, "time_model", TIME_MODELS)
     listed = [int(u) for u in batching_list]
     if any(u < 0 or u >= n for u in listed):
         raise InputError(f"batching_list must hold UAV indices in [0, {n - 1}]")
     on_list = np.zeros(n, dtype=bool)
     on_list[listed] = True
+    extra = []
+    if time_model == "linear":
+        extra = _off_list_conflicts(pos, np.flatnonzero(~on_list), thr, time_model)
+        on_list[extra] = True
+        listed += extra
     free = np.flatnonzero(~on_list)
-    groups = greedy_batches(listed, _adjacency_within(pos, listed, thr))
+    groups = greedy_batches(listed, _adjacency_within(pos, listed, thr, time_model))
     batches = ([free] if free.size else []) + [np.array(g, dtype=np.int64) for g in groups]
-    return Batches(tuple(batches), free_batch=bool(free.size), method="icdab greedy")
+    return Batches(tuple(batches), free_batch=bool(free.size), method="icdab greedy",
+                   time_model=time_model, extra_listed=tuple(extra))
 
 
 def baseline_batches(positions, collision_radius: float = 0.5, threshold: float | None = None,
-                     report: CollisionReport | None = None) -> Batches:
+                     report: CollisionReport | None = None, *,
+                     time_model: str = "samples") -> Batches:
     """The standard baseline: batch every UAV involved in a collision, no avoidance.
 
     The UAVs involved in no collision fly first, as one batch; the involved
@@ -196,20 +254,27 @@ def baseline_batches(positions, collision_radius: float = 0.5, threshold: float 
 
     Parameters
     ----------
-    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
     collision_radius : float
     threshold : float, optional
     report : CollisionReport, optional
-        Detection already run on ``positions`` (saves running it again).
+        Detection already run on ``positions`` in ``time_model`` (saves
+        running it again).
+    time_model : {'samples', 'linear'}
+        Conflicts at the samples (the paper's rule) or in continuous time.
 
     Returns
     -------
     Batches
     """
-    pos = _check_positions(positions)
+    pos = as_positions(positions)
     thr = distance_threshold(collision_radius, threshold)
+    time_model = choice(time_model, "time_model", TIME_MODELS)
     if report is None:
-        report = detect_collisions(pos, collision_radius, threshold=thr)
+        report = detect_collisions(pos, collision_radius, threshold=thr, time_model=time_model)
+    elif report.time_model != time_model:
+        raise InputError(f"report was made with time_model={report.time_model!r}, but "
+                         f"time_model={time_model!r} was asked for")
     involved = report.uavs.tolist()
     n = pos.shape[0]
     mask = np.ones(n, dtype=bool)
@@ -217,7 +282,8 @@ def baseline_batches(positions, collision_radius: float = 0.5, threshold: float 
     free = np.flatnonzero(mask)
     groups = greedy_batches(involved, report.adjacency())
     batches = ([free] if free.size else []) + [np.array(g, dtype=np.int64) for g in groups]
-    return Batches(tuple(batches), free_batch=bool(free.size), method="baseline greedy")
+    return Batches(tuple(batches), free_batch=bool(free.size), method="baseline greedy",
+                   time_model=time_model)
 
 
 def conflict_graph(report: CollisionReport, nodes=None):
