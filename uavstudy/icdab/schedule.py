@@ -1,14 +1,18 @@
-"""A take-off schedule for the batches, proven safe by detection (beyond the paper).
+"""A take-off schedule for the batches, checked by detection over all UAVs (beyond the paper).
 
 Batch ``b`` takes off at ``b * delta``: its UAVs fly their paths shifted by
 that delay. Detection is then run over all UAVs together on one clock; a
-schedule is safe when it finds no collision at all.
+schedule is safe, in the time model of that detection, when it finds no
+collision at all: "collision-free at the samples" (``time_model='samples'``,
+the paper's rule) or "collision-free in continuous time, for straight flight
+between samples" (``'linear'``, see :mod:`.continuous`).
 
 What a UAV does outside its flight is a choice (``ground``):
 
 * ``'absent'`` (default): a UAV is in the airspace only from its launch to its
   landing (brought to the pad at launch and cleared from it on landing), as
-  in batched take-off, where a UAV on the ground is not a flight conflict.
+  in batched take-off, where a UAV on the ground is not a flight conflict. In
+  continuous time an interval counts when both its ends are in the air.
 * ``'present'``: before its launch it waits on the ground at its start point,
   after landing it stays at its destination, and its collision sphere counts
   there like anywhere else. Two UAVs of different batches whose start (or
@@ -16,25 +20,37 @@ What a UAV does outside its flight is a choice (``ground``):
   one is on its pad when the other takes off next to it -- so no delay makes
   such a schedule safe. The study reports it beside the default.
 
-Delays are whole multiples of the sample period, so every check compares
-positions at the samples the paths were given at.
+Delays that are whole multiples of the sample period keep every UAV's samples
+on one clock, so the shifted paths are checked at the samples they were given
+at. A delay that is not a whole number of samples (``'linear'`` only: samples
+of different batches are then never at the same time) is checked on the
+merged breakpoints -- the union of all UAVs' sample times -- at which every
+path is resampled; a path that is straight between its samples is the same
+path resampled at extra points.
 
-The smallest safe delay is found from the complete curve "colliding pairs
-against delay", computed at once from one k-d tree over every (UAV, sample)
-point: two UAVs of batches ``p < q`` meet at delay ``m`` (in samples) where a
-point of the first at sample ``sa`` and one of the second at ``sb`` are close
-and ``sa - sb = (q - p) m``. The delay it finds is then verified
-independently by running :func:`detect_collisions` over the whole schedule.
+The smallest safe delay is searched over whole-sample delays. At the samples
+it is read from the complete curve "colliding pairs against delay", computed
+at once from one k-d tree over every (UAV, sample) point: two UAVs of batches
+``p < q`` meet at delay ``m`` (in samples) where a point of the first at
+sample ``sa`` and one of the second at ``sb`` are close and
+``sa - sb = (q - p) m``. The delay found is then verified independently by
+running :func:`detect_collisions` over the whole schedule. In continuous time
+every pair found at the samples is found too, so only the zeros of that
+curve can be safe: they are tried in increasing order, each with a
+continuous-time detection over the whole schedule, until one finds nothing.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive_int, real
+from .._display import SummaryDisplay
+from ..data import as_positions, as_trajectories
 from .batching import Batches
-from .detection import CollisionReport, _sq, detect_collisions, distance_threshold
+from .detection import (TIME_MODELS, CollisionReport, _sq, detect_collisions,
+                        distance_threshold)
 
 __all__ = [
     "GROUND_RULES",
@@ -75,22 +91,67 @@ def _batch_index(batches, n: int) -> np.ndarray:
     return bidx
 
 
-def schedule_positions(positions, batches, delay_samples: int, ground: str = "absent"):
+def _delay(delay_samples, time_model: str):
+    """A whole delay as an int; a fractional one (``'linear'`` only) as a float."""
+    if time_model == "samples":
+        return positive_int(delay_samples, "delay_samples", minimum=0)
+    m = real(delay_samples, "delay_samples", minimum=0.0)
+    return int(m) if m.is_integer() else m
+
+
+def _merged_clock(n_samples: int, launches: np.ndarray) -> np.ndarray:
+    """Every UAV's sample times on one clock (sample units), rounding twins merged."""
+    t = np.unique((launches[:, None] + np.arange(n_samples)[None, :]).ravel())
+    keep = np.r_[True, np.diff(t) > 1e-9 * max(1.0, float(t[-1]))]
+    return t[keep]
+
+
+def _resampled(pos: np.ndarray, bidx: np.ndarray, m: float, clock: np.ndarray, ground: str):
+    """Every path at the merged breakpoints: straight between its own samples."""
+    n, s, _ = pos.shape
+    out = np.empty((n, clock.size, 3))
+    active = np.empty((n, clock.size), dtype=bool)
+    for b in np.unique(bidx):
+        members = np.flatnonzero(bidx == b)
+        local = clock - b * m
+        near = np.round(local)
+        local = np.where(np.abs(local - near) < 1e-9, near, local)  # its own samples exactly
+        inside = (local >= 0) & (local <= s - 1)
+        at = np.clip(local, 0, s - 1)
+        k = np.minimum(np.floor(at).astype(np.int64), s - 1)
+        frac = np.where(k == s - 1, 0.0, at - k)[None, :, None]
+        nxt = np.minimum(k + 1, s - 1)
+        p = pos[members]
+        out[members] = p[:, k] + frac * (p[:, nxt] - p[:, k])
+        active[members] = inside if ground == "absent" else True
+    return out, active
+
+
+def schedule_positions(positions, batches, delay_samples, ground: str = "absent", *,
+                       time_model: str = "samples", return_times: bool = False):
     """Every UAV on one clock, batch ``b`` launched ``b * delay_samples`` samples late.
 
     Parameters
     ----------
-    positions : array_like, shape (n_uavs, n_samples, 3)
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
     batches : Batches or sequence of sequences of int
-    delay_samples : int
-        Delay between consecutive batches, in samples (>= 0).
+    delay_samples : int or float
+        Delay between consecutive batches, in samples (>= 0). A whole number
+        with ``time_model='samples'``; any with ``'linear'``, where a
+        fractional delay resamples every path at the merged breakpoints.
     ground : {'present', 'absent'}
+    time_model : {'samples', 'linear'}
+    return_times : bool
+        Also return the time of each column, in samples from the first
+        take-off (``0, 1, 2, ...`` for a whole delay).
 
     Returns
     -------
-    (numpy.ndarray, numpy.ndarray)
-        Positions of shape ``(n_uavs, n_samples + (n_batches - 1) * delay, 3)``
-        and the boolean mask of samples where each UAV is in the airspace.
+    (numpy.ndarray, numpy.ndarray[, numpy.ndarray])
+        Positions of shape ``(n_uavs, n_times, 3)`` (``n_times = n_samples +
+        (n_batches - 1) * delay`` for a whole delay), the boolean mask of
+        samples where each UAV is in the airspace and, with ``return_times``,
+        the clock.
 
     Examples
     --------
@@ -100,12 +161,26 @@ def schedule_positions(positions, batches, delay_samples: int, ground: str = "ab
     ([0.0, 0.0, 0.0, 1.0, 2.0], [True, True, True, True, True])
     >>> schedule_positions(p, [[0], [1]], 2)[1][1].tolist()
     [False, False, True, True, True]
+
+    Half a sample late, on the merged breakpoints:
+
+    >>> g, act, t = schedule_positions(p, [[0], [1]], 0.5, time_model="linear",
+    ...                                return_times=True)
+    >>> t.tolist(), g[1, :, 0].tolist()
+    ([0.0, 0.5, 1.0, 1.5, 2.0, 2.5], [0.0, 0.0, 0.5, 1.0, 1.5, 2.0])
+    >>> act[1].tolist()
+    [False, True, True, True, True, True]
     """
-    pos = finite_array(positions, "positions", shape=(None, None, 3))
+    pos = as_positions(positions)
     n, s, _ = pos.shape
-    m = positive_int(delay_samples, "delay_samples", minimum=0)
+    time_model = choice(time_model, "time_model", TIME_MODELS)
+    m = _delay(delay_samples, time_model)
     ground = choice(ground, "ground", GROUND_RULES)
     bidx = _batch_index(batches, n)
+    if isinstance(m, float):
+        clock = _merged_clock(s, np.arange(int(bidx.max()) + 1) * m)
+        out, active = _resampled(pos, bidx, m, clock, ground)
+        return (out, active, clock) if return_times else (out, active)
     total = s + int(bidx.max()) * m
     launch = bidx * m
     idx = np.arange(total)[None, :] - launch[:, None]  # local sample of each UAV
@@ -114,11 +189,11 @@ def schedule_positions(positions, batches, delay_samples: int, ground: str = "ab
     out = np.take_along_axis(pos, local[:, :, None], axis=1)
     if ground == "present":
         active = np.ones_like(active)
-    return out, active
+    return (out, active, np.arange(total, dtype=float)) if return_times else (out, active)
 
 
-@dataclass(frozen=True, eq=False)
-class ScheduleResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class ScheduleResult(SummaryDisplay):
     """The smallest safe delay between batches and its independent verification.
 
     Attributes
@@ -131,20 +206,28 @@ class ScheduleResult:
     sample_period : float
     ground : str
     curve : numpy.ndarray, shape (max_delay_samples + 1,)
-        Colliding pairs of the whole schedule at delay 0, 1, 2, ... samples.
+        Colliding pairs of the whole schedule *at the samples* at delay 0, 1,
+        2, ... samples (in either time model: in ``'linear'`` a lower bound).
     verification : CollisionReport
-        Detection over the whole schedule at ``delta`` (or, when no delay is
-        safe, at the delay with the fewest collisions).
+        Detection over the whole schedule, in :attr:`time_model`, at ``delta``
+        (or, when no delay is safe, at the delay with the fewest collisions
+        found).
     checked_delay_samples : int
         The delay ``verification`` was run at.
     within_batch_pairs : int
-        Colliding pairs inside batches (the same at every delay).
+        Colliding pairs inside batches, in :attr:`time_model` (the same at
+        every delay).
     pad_conflicts : int
         Pairs of UAVs in different batches whose start or destination points
         are closer than the threshold.
     n_batches : int
     flight_time : float
         Duration of one path, seconds.
+    time_model : {'samples', 'linear'}
+        The time model of :attr:`verification` (and of the search).
+    checks : tuple of (int, int)
+        ``(delay in samples, colliding pairs)`` of every full detection run
+        by the search, in order.
     """
 
     delta: float | None
@@ -158,6 +241,8 @@ class ScheduleResult:
     pad_conflicts: int
     n_batches: int
     flight_time: float
+    time_model: str = "samples"
+    checks: tuple = field(default=())
 
     @property
     def safe(self) -> bool:
@@ -175,49 +260,131 @@ class ScheduleResult:
         return None if self.delta is None else self.takeoff_makespan + self.flight_time
 
     def summary(self) -> dict:
-        """A JSON-able record: delta, collisions (at the delay checked) and the rest."""
+        """A JSON-able record of the delay, its check and the makespans.
+
+        Keys: ``delay_s``, ``delay_samples``, ``n_pairs`` and ``n_events`` (of
+        the verification, at ``checked_delay_s``), ``checked_delay_s``,
+        ``safe``, ``ground``, ``time_model``, ``takeoff_makespan_s``,
+        ``mission_makespan_s``, ``n_within_batch_pairs``, ``n_pad_conflicts``.
+        """
         return {
-            "delta": self.delta,
+            "delay_s": self.delta,
             "delay_samples": self.delay_samples,
-            "collisions": self.verification.n_pairs,
-            "collision_events": self.verification.n_events,
-            "checked_delay": self.checked_delay_samples * self.sample_period,
+            "n_pairs": self.verification.n_pairs,
+            "n_events": self.verification.n_events,
+            "checked_delay_s": self.checked_delay_samples * self.sample_period,
             "safe": bool(self.safe),
             "ground": self.ground,
-            "takeoff_makespan": self.takeoff_makespan,
-            "mission_makespan": self.mission_makespan,
-            "within_batch_pairs": self.within_batch_pairs,
-            "pad_conflicts": self.pad_conflicts,
+            "time_model": self.time_model,
+            "takeoff_makespan_s": self.takeoff_makespan,
+            "mission_makespan_s": self.mission_makespan,
+            "n_within_batch_pairs": self.within_batch_pairs,
+            "n_pad_conflicts": self.pad_conflicts,
         }
 
+    def to_frame(self):
+        """The delay curve: colliding pairs at every whole-sample delay searched.
 
-def verify_schedule(positions, batches, delay_samples: int, collision_radius: float = 0.5,
+        Returns
+        -------
+        pandas.DataFrame
+            Indexed by ``delay_samples``; columns ``delay_s``,
+            ``n_pairs_samples`` (the curve, at the samples) and, in
+            ``'linear'``, ``n_pairs_linear`` at the delays the search checked
+            in continuous time (missing elsewhere).
+        """
+        import pandas as pd
+
+        m = np.arange(self.curve.size)
+        frame = pd.DataFrame({"delay_s": m * self.sample_period, "n_pairs_samples": self.curve},
+                             index=pd.Index(m, name="delay_samples"))
+        if self.time_model == "linear":
+            col = pd.Series(pd.NA, index=frame.index, dtype="Int64")
+            for delay, pairs in self.checks:
+                if delay < self.curve.size:
+                    col[delay] = pairs
+            frame["n_pairs_linear"] = col
+        return frame
+
+    def _display_items(self) -> list:
+        return [("delay_s", self.delta), ("n_batches", self.n_batches), ("safe", self.safe),
+                ("time_model", self.time_model), ("ground", self.ground),
+                ("takeoff_makespan_s", self.takeoff_makespan),
+                ("n_pairs", self.verification.n_pairs),
+                ("checked_delay_s", self.checked_delay_samples * self.sample_period)]
+
+
+def verify_schedule(positions, batches, delay_samples, collision_radius: float = 0.5,
                     threshold: float | None = None, ground: str = "absent",
-                    method: str = "fast") -> CollisionReport:
-    """Detection over all UAVs of a schedule together (the safety proof).
+                    method: str = "fast", *, time_model: str = "samples",
+                    times=None) -> CollisionReport:
+    """Detection over all UAVs of a schedule together: the schedule's safety check.
+
+    Parameters
+    ----------
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
+    batches : Batches or sequence of sequences of int
+    delay_samples : int or float
+        Delay between consecutive batches, in samples; fractional only with
+        ``time_model='linear'`` (checked on the merged breakpoints).
+    collision_radius, threshold : float
+    ground : {'present', 'absent'}
+    method : str
+        As :func:`detect_collisions`.
+    time_model : {'samples', 'linear'}
+        At the samples (the paper's rule), or in continuous time for straight
+        flight between samples.
+    times : array_like, shape (n_samples,), optional
+        Uniform sample times of the paths, seconds: the report's times are then
+        seconds from the first take-off (else samples from it).
 
     Returns
     -------
     CollisionReport
-        Its events' samples are on the schedule's clock (sample 0 = first take-off).
+        Its events' samples (or intervals) are on the schedule's clock
+        (sample 0 = first take-off).
     """
-    g, active = schedule_positions(positions, batches, delay_samples, ground)
+    g, active, clock = schedule_positions(positions, batches, delay_samples, ground,
+                                          time_model=time_model, return_times=True)
+    if times is not None:
+        clock = clock * sample_period(times)
     return detect_collisions(g, collision_radius, threshold=threshold,
-                             active=None if ground == "present" else active, method=method)
+                             active=None if ground == "present" else active, method=method,
+                             time_model=time_model, times=clock)
 
 
 def collision_curve(positions, batches, max_delay_samples: int, collision_radius: float = 0.5,
-                    threshold: float | None = None, ground: str = "absent"):
+                    threshold: float | None = None, ground: str = "absent", *,
+                    time_model: str = "samples"):
     """Colliding pairs of the whole schedule for every delay 0 .. ``max_delay_samples``.
+
+    At the samples only: the curve is read at once from every pair of close
+    points. In continuous time no such shortcut is implemented; there, the
+    sample curve is a lower bound at every delay (every pair found at the
+    samples is found in continuous time), and :func:`verify_schedule` gives
+    the exact count at any one delay.
+
+    Parameters
+    ----------
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
+    batches : Batches or sequence of sequences of int
+    max_delay_samples : int
+    collision_radius, threshold : float
+    ground : {'present', 'absent'}
+    time_model : {'samples'}
+        ``'linear'`` is refused with one line (see above).
 
     Returns
     -------
     (numpy.ndarray, int, int)
         The curve, the within-batch pairs and the pad conflicts.
     """
+    if choice(time_model, "time_model", TIME_MODELS) != "samples":
+        raise InputError("collision_curve counts at the samples only (time_model='samples'); "
+                         "use verify_schedule(..., time_model='linear') at a given delay")
     from scipy.spatial import cKDTree
 
-    pos = finite_array(positions, "positions", shape=(None, None, 3))
+    pos = as_positions(positions)
     n, s, _ = pos.shape
     big_m = positive_int(max_delay_samples, "max_delay_samples", minimum=0)
     ground = choice(ground, "ground", GROUND_RULES)
@@ -298,6 +465,8 @@ def collision_curve(positions, batches, max_delay_samples: int, collision_radius
     return curve, int(within), int(pad_conflicts)
 
 
+
+
 def _group_min(keys, values, default):
     out: dict = {}
     for k, v in zip(keys.tolist(), values.tolist()):
@@ -329,36 +498,51 @@ def _close(points: np.ndarray, bidx: np.ndarray, thr2: float) -> set:
 
 def smallest_safe_delay(positions, batches, times=None, collision_radius: float = 0.5,
                         threshold: float | None = None, ground: str = "absent",
-                        max_delay: float | None = None) -> ScheduleResult:
-    """The smallest delay between batches that makes the whole schedule collision-free.
+                        max_delay: float | None = None, *,
+                        time_model: str = "samples") -> ScheduleResult:
+    """The smallest whole-sample delay between batches that makes the schedule collision-free.
+
+    Beyond the paper (SPEC section 3). Safe means that detection over all
+    UAVs of the schedule, in ``time_model``, finds nothing.
 
     Parameters
     ----------
-    positions : array_like, shape (n_uavs, n_samples, 3), or TrajectorySet
+    positions : TrajectorySet, path, or array_like, shape (n_uavs, n_samples, 3)
         Paths as flown (after avoidance).
     batches : Batches or sequence of sequences of int
         In launch order.
     times : array_like, shape (n_samples,), optional
-        Uniform sample times, seconds (taken from a TrajectorySet; default 0, 1, 2, ...).
+        Uniform sample times, seconds (taken from a TrajectorySet; a bare
+        array without them is taken as 1 s apart, with an AssumptionWarning).
     collision_radius, threshold : float
     ground : {'present', 'absent'}
     max_delay : float, optional
         Largest delay searched, seconds (default: one flight's duration plus
         one sample, beyond which flights no longer overlap).
+    time_model : {'samples', 'linear'}
+        ``'samples'``: collision-free at the samples (the paper's rule), read
+        from the delay curve. ``'linear'``: collision-free in continuous time
+        for straight flight between samples. A delay safe in continuous time
+        is safe at the samples, so the zeros of the sample curve are tried in
+        increasing order, each with a continuous-time detection over the whole
+        schedule; when some batch holds a conflict in continuous time no delay
+        can be safe, and the search stops at once.
 
     Returns
     -------
     ScheduleResult
     """
-    if hasattr(positions, "positions"):
-        times = positions.times if times is None else times
-        positions = positions.positions
-    pos = finite_array(positions, "positions", shape=(None, None, 3))
+    if times is None:
+        swarm = as_trajectories(positions)
+        pos, times = swarm.positions, swarm.times
+    else:
+        pos = as_positions(positions)
     n, s, _ = pos.shape
-    dt = 1.0 if times is None else sample_period(times)
-    if times is not None and np.asarray(times).size != s:
+    if np.asarray(times).size != s:
         raise InputError(f"times must have {s} samples, got {np.asarray(times).size}")
+    dt = sample_period(times)
     ground = choice(ground, "ground", GROUND_RULES)
+    time_model = choice(time_model, "time_model", TIME_MODELS)
     if max_delay is None:
         big_m = s
     else:
@@ -369,15 +553,53 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
     if n_batches == 1:
         zero = [0] if curve[0] == 0 else []
     else:
-        zero = np.flatnonzero(curve[1:] == 0) + 1
-    m = int(zero[0]) if len(zero) else None
-    checked = m if m is not None else int(np.argmin(curve[1:]) + 1 if n_batches > 1 else 0)
-    report = verify_schedule(pos, batches, checked, collision_radius, threshold, ground)
-    if report.n_pairs != curve[checked]:  # the two computations must agree
-        raise RuntimeError(f"schedule check disagrees with the curve at delay {checked}: "
-                           f"{report.n_pairs} != {int(curve[checked])}")
+        zero = (np.flatnonzero(curve[1:] == 0) + 1).tolist()
+    fewest = int(np.argmin(curve[1:]) + 1) if n_batches > 1 else 0
+
+    def check(m):
+        return verify_schedule(pos, batches, m, collision_radius, threshold, ground,
+                               time_model=time_model, times=times)
+
+    checks = []
+    if time_model == "samples":
+        m = zero[0] if zero else None
+        checked = m if m is not None else fewest
+        report = check(checked)
+        if report.n_pairs != curve[checked]:  # the two computations must agree
+            raise RuntimeError(f"schedule check disagrees with the curve at delay {checked}: "
+                               f"{report.n_pairs} != {int(curve[checked])}")
+        checks.append((checked, report.n_pairs))
+    else:
+        within = _within_batch_pairs(pos, bidx, collision_radius, threshold, ground)
+        m, report = None, None
+        for candidate in (zero if within == 0 else []):
+            rep = check(candidate)
+            checks.append((candidate, rep.n_pairs))
+            if report is None or rep.n_pairs < report.n_pairs:
+                report, checked = rep, candidate
+            if rep.n_pairs == 0:
+                m = candidate
+                break
+        if report is None:  # nothing tried: report the first sample-safe or the fewest
+            checked = zero[0] if zero else fewest
+            report = check(checked)
+            checks.append((checked, report.n_pairs))
+        if report.n_pairs < curve[checked]:  # continuous time sees every sample pair
+            raise RuntimeError(f"continuous-time check finds fewer pairs than the samples at "
+                               f"delay {checked}: {report.n_pairs} < {int(curve[checked])}")
     return ScheduleResult(
         delta=None if m is None else m * dt, delay_samples=m, sample_period=dt, ground=ground,
         curve=curve, verification=report, checked_delay_samples=checked,
-        within_batch_pairs=within, pad_conflicts=pads, n_batches=n_batches,
-        flight_time=(s - 1) * dt)
+        within_batch_pairs=int(within), pad_conflicts=pads, n_batches=n_batches,
+        flight_time=(s - 1) * dt, time_model=time_model, checks=tuple(checks))
+
+
+def _within_batch_pairs(pos, bidx, collision_radius, threshold, ground) -> int:
+    """Pairs of one batch that conflict in continuous time (the same at every delay)."""
+    total = 0
+    for b in range(int(bidx.max()) + 1):
+        members = np.flatnonzero(bidx == b)
+        if members.size > 1:
+            total += detect_collisions(pos[members], collision_radius, threshold=threshold,
+                                       time_model="linear").n_pairs
+    return total
