@@ -5,6 +5,11 @@ under 10 s (with how the cost grows with the number of UAVs); the full modified 
 (detect, avoid, batch, search and verify the schedule) for 500 UAVs under 2 s; and
 (``--chapter``) chapter 4 executed with its defaults in under 3 minutes.
 
+Targets (issue 7): continuous-time detection (``time_model="linear"``, straight flight
+between samples) for 500 UAVs x 201 samples in at most 0.25 s and at most 5x the
+sample-only grid detector measured in the same run; and the search for the smallest
+inter-batch delay that is safe in continuous time, on the default ICDAB batches.
+
 The baseline is the brute-force reference detector (every pair, every sample) on the
 same 500-UAV swarm, in the same run: the machine is shared and timings are noisy, so
 the ratios are the figures to compare.
@@ -21,9 +26,7 @@ import numpy as np
 
 from _timing import best_of
 from uavstudy.data import generate_swarm
-from uavstudy.icdab import detect_collisions, run_icdab
-
-
+from uavstudy.icdab import detect_collisions, icdab_batches, run_icdab, smallest_safe_delay
 
 
 def verdict(ok: bool) -> str:
@@ -46,6 +49,24 @@ def main():
     fast = best_of(lambda: detect_collisions(pos, 0.5))
     print(f"  fast (the default, grid)           {fast:9.4f}   {fast / brute:.3f}   "
           f"target < 0.05 s: {verdict(fast < 0.05)}")
+
+    print("\ncontinuous time (straight flight between samples), 500 x 201   seconds   "
+          "ratio to grid   ratio to brute")
+    lin_ref = detect_collisions(pos, 0.5, method="brute", time_model="linear")
+    lin_brute = best_of(lambda: detect_collisions(pos, 0.5, method="brute", time_model="linear"), 1)
+    lin = detect_collisions(pos, 0.5, time_model="linear")
+    assert np.array_equal(lin.events, lin_ref.events) and set(map(tuple, ref.pairs.tolist())) <= \
+        set(map(tuple, lin.pairs.tolist()))
+    grid_now = best_of(lambda: detect_collisions(pos, 0.5, method="grid"))
+    lin_fast = best_of(lambda: detect_collisions(pos, 0.5, time_model="linear"))
+    print(f"  sample-only grid (baseline)        {grid_now:9.4f}   1.00")
+    print(f"  linear, all pairs in closed form   {lin_brute:9.4f}   {lin_brute / grid_now:6.2f}"
+          f"          {lin_brute / brute:.2f}")
+    print(f"  linear, grid broad phase (fast)    {lin_fast:9.4f}   {lin_fast / grid_now:6.2f}"
+          f"          {lin_fast / brute:.3f}   target <= 0.25 s and <= 5x grid: "
+          f"{verdict(lin_fast <= 0.25 and lin_fast <= 5 * grid_now)}")
+    print(f"  pairs {ref.n_pairs} at the samples, {lin.n_pairs} in continuous time; "
+          f"closest approach {lin.closest_distances.min():.4f} m")
 
     print("\nhow detection grows with the swarm (same areas, so denser)")
     print("  UAVs     seconds   ratio to brute(500)   pairs      events")
@@ -70,6 +91,8 @@ def main():
     print(f"  the same, ground present              {full_present:7.3f}   "
           f"{full_present / brute:.2f}   target < 2 s: {verdict(full_present < 2)}")
 
+    delay_search(swarm)
+
     if "--chapter" in sys.argv:
         from uavstudy.book import reproduce
 
@@ -80,6 +103,27 @@ def main():
             chapter = time.perf_counter() - started
         print(f"\nchapter 4 executed (papermill)     {chapter:9.1f} s   {chapter / full:.0f}x full ICDAB   "
               f"target < 180 s: {verdict(chapter < 180)}")
+
+
+def delay_search(swarm):
+    """The smallest delay safe in continuous time, on the default ICDAB batches."""
+    result = run_icdab(swarm, 0.5, 0.5, verify=False)
+    pos, times = result.avoidance.positions, swarm.times
+    rebuilt = icdab_batches(pos, result.batching_list, 0.5, time_model="linear")
+    print("\nsmallest safe delay, default ICDAB (500 UAVs)        seconds   delay   checks   "
+          "pairs in batches")
+    for label, batches, model in (("today's batches, at the samples", result.batches, "samples"),
+                                  ("today's batches, continuous time", result.batches, "linear"),
+                                  ("batches rebuilt in continuous time", rebuilt, "linear")):
+        res = smallest_safe_delay(pos, batches, times, 0.5, time_model=model)
+        secs = best_of(lambda b=batches, m=model: smallest_safe_delay(pos, b, times, 0.5,
+                                                                        time_model=m), 3)
+        delay = "none" if res.delta is None else f"{res.delta:g} s"
+        print(f"  {label:<42} {secs:9.3f}   {delay:>6}   {len(res.checks):6d}   "
+              f"{res.within_batch_pairs:6d}")
+    print(f"  rebuilt batches: {rebuilt.n_batches}, largest {rebuilt.largest} "
+          f"(today {result.batches.n_batches}, {result.batches.largest}); "
+          f"{len(rebuilt.extra_listed)} UAVs moved off the free batch")
 
 
 if __name__ == "__main__":
