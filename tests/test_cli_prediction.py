@@ -181,7 +181,7 @@ BAD_TRAIN = [  # refused by the package's validation, naming the flag the user t
     (["--axis", "x", "--activation", "tanh", "--split", "0.9,0.1,0"], "--split: the split"),
     (["--axis", "x", "--activation", "tanh", "--seed", "-1"], "--seed must be"),
     (["--axis", "x", "--activation", "tanh", "--hidden", "100000"],
-     r"--hidden = 100000 needs about .* GiB .* --hidden <= \d+ fits"),
+     r"--hidden = 100000 needs about .* of memory .* --hidden <= \d+ fits"),
     (["--axis", "x", "--activation", "tanh", "--out", "/no/such/folder/net.npz"],
      "--out: output folder"),
 ]

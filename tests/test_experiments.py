@@ -189,7 +189,8 @@ def test_a_request_too_large_for_memory_is_refused_before_allocating(swarm):
     import tracemalloc
 
     tracemalloc.start()
-    with pytest.raises(InputError, match=r"hidden = 100000 needs about .* GiB.*hidden <= \d+ fits"):
+    too_big = r"hidden = 100000 needs about .* of memory .* available .*hidden <= \d+ fits"
+    with pytest.raises(InputError, match=too_big):
         train_axis(swarm, "x", hidden=100000, epochs=1)
     with pytest.raises(InputError, match=r"\(2 trainings at once\)"):
         run_grid(swarm, hidden=3000, workers=2, seeds=[0])

@@ -67,6 +67,7 @@ from scipy.linalg.lapack import dsyevd as _syevd
 
 from .._checks import InputError, choice, finite_array, positive_int, real
 from .._display import SummaryDisplay
+from .._memory import format_bytes
 from ._blas import single_threaded_blas
 from .network import Network
 
@@ -74,7 +75,6 @@ __all__ = [
     "STOP_REASONS",
     "TRAINLM_DEFAULTS",
     "TrainingRecord",
-    "available_memory",
     "check_training_memory",
     "dense_lm_step",
     "jacobian",
@@ -217,39 +217,26 @@ def training_memory(hidden: int, n_inputs: int, n_outputs: int, n_train: int, n_
     return 8 * int(floats)
 
 
-def available_memory() -> Optional[int]:
-    """Bytes of memory available to a new allocation (Linux ``MemAvailable``), or None."""
-    import os
-
-    try:
-        with open("/proc/meminfo", encoding="ascii") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    except (ValueError, OSError, AttributeError):
-        return None
-
-
 def check_training_memory(hidden: int, n_inputs: int, n_outputs: int, n_train: int,
                           n_samples: int, pieces: int = 1, workers: int = 1,
                           name: str = "hidden", available: Optional[int] = None) -> int:
     """Refuse, with a one-line estimate, a training whose step would not fit in memory.
 
-    ``workers`` trainings at once need ``workers`` times the memory. Returns
-    the estimate in bytes.
+    ``workers`` trainings at once need ``workers`` times the memory. The
+    memory available is the kernel's ``MemAvailable``
+    (:func:`uavstudy._memory.available_memory`; nothing is refused where it is
+    unknown) unless ``available`` (bytes) is given. Returns the estimate in bytes.
 
     Examples
     --------
     >>> check_training_memory(20000, 3, 201, 350, 500, available=16 * 2**30)
     Traceback (most recent call last):
     ...
-    uavstudy._checks.InputError: hidden = 20000 needs about 299,146 GiB for the \
-Levenberg-Marquardt step, more than the 16 GiB available; hidden <= 730 fits
+    uavstudy._checks.InputError: hidden = 20000 needs about 292.1 TB of memory for the \
+Levenberg-Marquardt step, but 16.0 GB is available (MemAvailable); hidden <= 730 fits
     """
+    from .._memory import available_memory
+
     need = workers * training_memory(hidden, n_inputs, n_outputs, n_train, n_samples, pieces)
     have = available_memory() if available is None else available
     if have is None or need <= have:
@@ -262,13 +249,9 @@ Levenberg-Marquardt step, more than the 16 GiB available; hidden <= 730 fits
         lo, hi = (mid, hi) if ok else (lo, mid - 1)
     per = f" ({workers} trainings at once)" if workers > 1 else ""
     fits = f"{name} <= {lo} fits" if lo >= 1 else "no hidden size fits; free some memory"
-    raise InputError(f"{name} = {hidden} needs about {_gib(need)} for the Levenberg-Marquardt "
-                     f"step{per}, more than the {_gib(have)} available; {fits}")
-
-
-def _gib(n_bytes: float) -> str:
-    v = n_bytes / 2**30
-    return f"{v:.2g} GiB" if v < 100 else f"{v:,.0f} GiB"
+    raise InputError(f"{name} = {hidden} needs about {format_bytes(need)} of memory for the "
+                     f"Levenberg-Marquardt step{per}, but {format_bytes(have)} is available "
+                     f"(MemAvailable); {fits}")
 
 
 # --- the problem in the network's normalised coordinates -------------------------------
