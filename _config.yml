@@ -4,7 +4,8 @@ author: The uavstudy contributors
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [_build, reruns, .venv, .pytest_cache, "**/.*", "**.ipynb_checkpoints", data, benchmarks, tests, uavstudy]
+exclude_patterns: [_build, reruns, .venv, .pytest_cache, "**/.*", "**.ipynb_checkpoints", data, benchmarks,
+                   tests, uavstudy, book/_ext]
 
 execute:
   # The stored outputs are the record: papermill writes them, nbval checks them.
@@ -32,6 +33,8 @@ html:
   use_edit_page_button: false
   use_download_button: true
   home_page_in_navbar: true
+  # A rerun's book names its changed parameters here (book/_ext/studybook.py fills it in).
+  announcement: ""
 
 launch_buttons:
   notebook_interface: jupyterlab
@@ -40,9 +43,32 @@ launch_buttons:
   thebe: false
 
 sphinx:
+  extra_extensions:
+    # MathJax 3 served from the build (_static/mathjax), so the book reads offline
+    - sphinx-mathjax-offline
+    # exercises and solutions; solutions fold with sphinx-togglebutton
+    - sphinx_exercise
+    # the API reference, from the numpydoc docstrings
+    - sphinx.ext.autodoc
+    - sphinx.ext.autosummary
+    - numpydoc
+  local_extensions:
+    # offline pages, folded or removed solutions, rerun banners, the record's tables
+    studybook: book/_ext
   config:
     bibtex_reference_style: author_year
     html_show_copyright: false
     nb_merge_streams: true
     numfig: true
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    # no remote require.js or widget manager: the book has no live widgets
+    nb_ipywidgets_js: {}
+    # the student edition (uavstudy book --student) sets this to true
+    hide_solutions: false
+    exercise_style: solution_follow_exercise
+    # API reference: summaries without generated stub pages, signatures with their types
+    autosummary_generate: false
+    autodoc_member_order: bysource
+    autodoc_typehints: signature
+    numpydoc_show_class_members: false
+    numpydoc_xref_param_type: false

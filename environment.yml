@@ -18,8 +18,14 @@ dependencies:
   - papermill>=2.6,<3
   - jupyterlab>=4.1,<5
   - ipykernel>=6.29,<8
+  - sphinx-exercise>=1.2.1,<1.3
+  - sphinx-togglebutton>=0.4.5,<0.5
+  - numpydoc>=1.8,<1.12
   - pytest>=8,<10
   - nbval>=0.11,<0.12
   - pip
   - pip:
+      # not on conda-forge: MathJax served from the build, and the browser driver
+      - sphinx-mathjax-offline==0.0.2
+      - playwright>=1.66,<1.67
       - -e .

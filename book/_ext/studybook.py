@@ -1,0 +1,375 @@
+"""The uavstudy book's own Sphinx extension.
+
+What the book needs beyond Jupyter Book 1 and its extensions:
+
+* **Offline pages.** sphinx-thebe puts a script on every page that names a
+  remote copy of thebe; the book never launches thebe, so that script and its
+  loader are left out of every page (``html-page-context``).
+* **Exercises.** Every solution is folded (a dropdown) in the teacher's
+  edition. In the student edition (sphinx-exercise's ``hide_solutions``) the
+  gated solutions (``solution-start`` ... ``solution-end`` around executed
+  code cells) are removed with everything between their two markers:
+  sphinx-exercise 1.2 drops only the opening marker there.
+* **A rerun's banner.** A book built in a rerun folder (``rerun.json`` beside
+  its ``_config.yml``, written by ``uavstudy reproduce``) carries, on every
+  page, a banner naming the parameters that differ from the record.
+* **Records rendered as tables.** ``execution-times``,
+  ``execution-environment`` and ``data-manifest`` render what ``uavstudy
+  reproduce`` stored in each notebook's metadata and ``data/MANIFEST.json``;
+  ``findings`` renders the headline record that chapter 5 writes.
+"""
+from __future__ import annotations
+
+import hashlib
+import html
+import json
+from pathlib import Path
+
+from docutils import nodes
+from docutils.parsers.rst import directives
+from docutils.statemachine import StringList
+from sphinx import addnodes
+from sphinx.transforms import SphinxTransform
+from sphinx.util import logging
+from sphinx.util.docutils import SphinxDirective
+
+logger = logging.getLogger(__name__)
+
+#: The metadata key under which ``uavstudy reproduce`` records an execution.
+RECORD_KEY = "uavstudy"
+#: The verdicts of the reproduction summary, in the order the findings box gives them.
+VERDICT_ORDER = ("reproduced", "not reproduced", "not determinable")
+
+
+# --- offline pages ---------------------------------------------------------------------
+
+def _is_thebe_script(script) -> bool:
+    filename = getattr(script, "filename", None) or ""
+    body = (getattr(script, "attributes", None) or {}).get("body", "")
+    return filename.endswith("sphinx-thebe.js") or "THEBE_JS_URL" in body
+
+
+def drop_thebe_scripts(app, pagename, templatename, context, doctree) -> None:
+    """Leave sphinx-thebe's scripts out of the page: the book never launches thebe."""
+    scripts = context.get("script_files")
+    if scripts:
+        context["script_files"] = [s for s in scripts if not _is_thebe_script(s)]
+
+
+# --- exercises ---------------------------------------------------------------------------
+
+class hidden_solution_marker(nodes.Element):
+    """Where a gated solution began, in a build that leaves solutions out."""
+
+
+def _solution_start_directive():
+    from sphinx_exercise.directive import SolutionStartDirective
+
+    class SolutionStart(SolutionStartDirective):
+        """``solution-start`` that leaves a marker where the solution is hidden."""
+
+        def run(self):
+            made = super().run()
+            if self.env.app.config.hide_solutions:
+                return [hidden_solution_marker()]
+            return made
+
+    return SolutionStart
+
+
+class RemoveHiddenSolutions(SphinxTransform):
+    """Remove each hidden gated solution: its marker, what follows it, and its end marker.
+
+    Runs before sphinx-exercise merges the gated solutions (priority 10).
+    """
+
+    default_priority = 5
+
+    def apply(self, **kwargs) -> None:
+        from sphinx_exercise.nodes import solution_end_node
+
+        for marker in list(self.document.findall(hidden_solution_marker)):
+            parent = marker.parent
+            start = parent.index(marker)
+            end = next((i for i in range(start, len(parent.children))
+                        if isinstance(parent.children[i], solution_end_node)), None)
+            if end is None:
+                logger.warning("solution-start without a solution-end after it", location=marker)
+                parent.remove(marker)
+                continue
+            for child in parent.children[start:end + 1]:
+                parent.remove(child)
+
+
+def fold_solutions(app, doctree, docname) -> None:
+    """Every solution is a dropdown, folded until the reader opens it."""
+    if not app.config.uavstudy_fold_solutions:
+        return
+    from sphinx_exercise.nodes import solution_node
+
+    for node in doctree.findall(solution_node):
+        if "dropdown" not in node["classes"]:
+            node["classes"].append("dropdown")
+
+
+# --- a rerun's banner --------------------------------------------------------------------
+
+def read_rerun(srcdir) -> dict | None:
+    """The rerun record of a book folder, or None for the study's own record."""
+    path = Path(srcdir) / "rerun.json"
+    if not path.is_file():
+        return None
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+def _value(value) -> str:
+    return json.dumps(value) if not isinstance(value, str) else repr(value)
+
+
+def rerun_banner(rerun: dict) -> str:
+    """The banner's HTML: the chapters that were rerun and their parameters that differ."""
+    parts = []
+    for chapter, info in sorted(rerun.get("chapters", {}).items()):
+        changed = info.get("parameters", {})
+        shown = ", ".join(f"{k} = {_value(v)}" for k, v in sorted(changed.items()))
+        parts.append(f"<b>{html.escape(chapter)}</b> "
+                     + (f"with {html.escape(shown)}" if shown else "at the record's parameters"))
+    if not parts:
+        return "A rerun folder whose chapters have not run yet."
+    return ("A rerun, not the study's record. Rerun: " + "; ".join(parts)
+            + ". Every other chapter shows the record.")
+
+
+def add_rerun_banner(app, config) -> None:
+    """In a rerun folder, announce the rerun on every page (sphinx-book-theme)."""
+    rerun = read_rerun(app.srcdir)
+    if rerun is None:
+        return
+    options = dict(config.html_theme_options or {})
+    options["announcement"] = rerun_banner(rerun)
+    config.html_theme_options = options
+
+
+# --- tables from the records -------------------------------------------------------------
+
+def _table(headers, rows, classes=()) -> nodes.table:
+    table = nodes.table(classes=["uavstudy-record", *classes])
+    group = nodes.tgroup(cols=len(headers))
+    table += group
+    for _ in headers:
+        group += nodes.colspec(colwidth=1)
+    head = nodes.thead()
+    group += head
+    head += _row(headers)
+    body = nodes.tbody()
+    group += body
+    for row in rows:
+        body += _row(row)
+    return table
+
+
+def _row(cells) -> nodes.row:
+    row = nodes.row()
+    for cell in cells:
+        entry = nodes.entry()
+        if isinstance(cell, nodes.Node):
+            entry += cell if isinstance(cell, nodes.paragraph) else nodes.paragraph("", "", cell)
+        else:
+            entry += nodes.paragraph(text=str(cell))
+        row += entry
+    return row
+
+
+def _doc_link(docname: str) -> nodes.Node:
+    ref = addnodes.pending_xref("", refdomain="std", reftype="doc", reftarget="/" + docname,
+                                refexplicit=False, refwarn=True)
+    ref += nodes.inline(text=docname)
+    return ref
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+class _RecordDirective(SphinxDirective):
+    """Shared reading of the chapter notebooks' execution records."""
+
+    has_content = False
+
+    def notebooks(self):
+        """(docname, path, metadata) of every notebook page of the book, in file order."""
+        found = []
+        for docname in sorted(self.env.found_docs):
+            path = Path(self.env.doc2path(docname))
+            if path.suffix != ".ipynb":
+                continue
+            self.env.note_dependency(str(path))
+            try:
+                metadata = json.loads(path.read_text(encoding="utf-8")).get("metadata", {})
+            except (OSError, ValueError) as exc:
+                logger.warning(f"cannot read {path}: {exc}", location=self.get_location())
+                metadata = {}
+            found.append((docname, path, metadata))
+        return found
+
+    def manifest(self):
+        path = Path(self.env.srcdir) / "data" / "MANIFEST.json"
+        if not path.is_file():
+            return path, None
+        self.env.note_dependency(str(path))
+        return path, json.loads(path.read_text(encoding="utf-8"))
+
+
+class ExecutionTimes(_RecordDirective):
+    """A table: each chapter's execution (when, how long, at which commit, with what)."""
+
+    def run(self):
+        _, manifest = self.manifest()
+        wanted = {e["file"]: e["sha256"] for e in manifest or []}
+        rows, total = [], 0.0
+        for docname, _path, meta in self.notebooks():
+            pm = meta.get("papermill", {})
+            record = meta.get(RECORD_KEY, {})
+            duration = pm.get("duration")
+            total += duration or 0.0
+            start = (pm.get("start_time") or "")[:19].replace("T", " ")
+            commit = record.get("commit")
+            commit_text = "not recorded" if not record else (
+                "not a git checkout" if not commit else
+                commit[:12] + ("" if record.get("worktree_clean", True) else " + local changes"))
+            changed = pm.get("parameters") or {}
+            params = ", ".join(f"{k} = {_value(v)}" for k, v in sorted(changed.items())) or "defaults"
+            data = record.get("data_sha256")
+            if data is None:
+                data_text = "not recorded"
+            else:
+                same = all(wanted.get(name) == sha for name, sha in data.items() if name in wanted)
+                data_text = "as in the manifest" if same and wanted else "differs from the manifest"
+            rows.append([_doc_link(docname), start or "unknown",
+                         f"{duration:.1f}" if duration is not None else "unknown",
+                         commit_text, params, data_text])
+        rows.append([nodes.strong(text="all chapters"), "", f"{total:.1f}", "", "", ""])
+        return [_table(["chapter", "started (UTC)", "time (s)", "commit", "parameters",
+                        "data it read"], rows)]
+
+
+class ExecutionEnvironment(_RecordDirective):
+    """Tables of the environment that executed the record, as each notebook stored it."""
+
+    def run(self):
+        groups: dict[str, list] = {}
+        missing, pythons = [], set()
+        for docname, _path, meta in self.notebooks():
+            env = meta.get(RECORD_KEY, {}).get("environment")
+            if env is None:
+                missing.append(docname)
+                version = meta.get("language_info", {}).get("version")
+                if version:
+                    pythons.add(version)
+                continue
+            groups.setdefault(json.dumps(env, sort_keys=True), []).append(docname)
+        out = []
+        if missing:
+            text = ("These chapters were executed before the record kept its environment, so "
+                    "it is not stated here: " + ", ".join(missing) + ". Their notebooks name "
+                    "only the kernel's Python: " + (", ".join(sorted(pythons)) or "unknown")
+                    + ". Running `uavstudy reproduce` records the rest.")
+            note = nodes.note()
+            note += nodes.paragraph(text=text)
+            out.append(note)
+        for key, docnames in groups.items():
+            env = json.loads(key)
+            if len(groups) > 1 or missing:
+                out.append(nodes.paragraph(text="Executed in this environment: "
+                                           + ", ".join(docnames) + "."))
+            machine = env.get("machine", {})
+            rows = [["Python", env.get("python", "unknown")],
+                    ["platform", machine.get("platform", "unknown")],
+                    ["processor", machine.get("processor") or machine.get("machine", "unknown")],
+                    ["CPUs", machine.get("cpu_count", "unknown")],
+                    ["memory (GiB)", machine.get("memory_gib", "unknown")]]
+            for lib in env.get("blas", []):
+                rows.append([f"BLAS ({lib.get('internal_api', '?')})",
+                             f"{lib.get('version', '?')}, {lib.get('architecture', '?')}, "
+                             f"{lib.get('num_threads', '?')} threads"])
+            out.append(_table(["", "value"], rows))
+            packages = sorted(env.get("packages", {}).items())
+            out.append(_table(["package", "version"], [[n, v] for n, v in packages]))
+        return out
+
+
+class DataManifest(_RecordDirective):
+    """The data manifest, with each file checked against the one beside this book."""
+
+    def run(self):
+        path, manifest = self.manifest()
+        if manifest is None:
+            logger.warning(f"no data manifest at {path}", location=self.get_location())
+            return []
+        rows = []
+        for entry in manifest:
+            data = path.parent / entry["file"]
+            if data.is_file():
+                self.env.note_dependency(str(data))
+                state = "matches" if _sha256(data) == entry["sha256"] else "differs"
+            else:
+                state = "missing"
+            rows.append([nodes.literal(text=entry["file"]), entry.get("generator", ""),
+                         entry.get("seed", ""), entry.get("n_uavs", ""),
+                         nodes.literal(text=entry["sha256"]), state])
+        return [_table(["file", "generator", "seed", "UAVs", "SHA-256", "file in this book"],
+                       rows, classes=["uavstudy-manifest"])]
+
+
+# --- the findings box --------------------------------------------------------------------
+
+class Findings(SphinxDirective):
+    """A box with the study's headline results, from the JSON record chapter 5 writes.
+
+    Usage: ``{findings} ../data/results/findings.json`` (path relative to the page).
+    """
+
+    required_arguments = 1
+    has_content = False
+    option_spec = {"title": directives.unchanged}
+
+    def run(self):
+        _, path = self.env.relfn2path(self.arguments[0])
+        path = Path(path)
+        self.env.note_dependency(str(path))
+        try:
+            record = json.loads(path.read_text(encoding="utf-8"))
+            counts = record["verdict_counts"]
+            headlines = list(record["headlines"])
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            logger.warning(f"findings: cannot read {self.arguments[0]}: {exc}",
+                           location=self.get_location())
+            return []
+        box = nodes.admonition(classes=["findings", "important"])
+        box += nodes.title(text=self.options.get("title", "What the study finds"))
+        total = sum(counts.get(v, 0) for v in VERDICT_ORDER)
+        summary = ", ".join(f"**{counts.get(v, 0)}** {v}" for v in VERDICT_ORDER)
+        lines = [f"Of the paper's {total} claims: {summary}.", ""]
+        lines += [f"- {text}" for text in headlines]
+        self.state.nested_parse(StringList(lines, source=str(path)), self.content_offset, box)
+        return [box]
+
+
+def setup(app):
+    app.setup_extension("sphinx_exercise")
+    app.add_config_value("uavstudy_fold_solutions", True, "env")
+    app.add_node(hidden_solution_marker)
+    app.add_directive("solution-start", _solution_start_directive(), override=True)
+    app.add_transform(RemoveHiddenSolutions)
+    app.connect("doctree-resolved", fold_solutions)
+    app.connect("html-page-context", drop_thebe_scripts)
+    app.connect("config-inited", add_rerun_banner)
+    app.add_directive("execution-times", ExecutionTimes)
+    app.add_directive("execution-environment", ExecutionEnvironment)
+    app.add_directive("data-manifest", DataManifest)
+    app.add_directive("findings", Findings)
+    return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
