@@ -1,32 +1,121 @@
-"""``uavstudy reproduce``: parameters are checked, custom runs never touch the record."""
+"""``uavstudy reproduce`` and ``uavstudy book`` on a tiny study built like the real one.
+
+Parameters are checked, reruns never touch the record and can reuse their folder, each
+executed notebook records what the reproducibility page states, a rerun's book carries
+its banner, solutions fold (teacher) or vanish (student), and the findings box renders
+the record it is given.
+"""
 import json
+import re
+import shutil
+from pathlib import Path
 
 import nbformat
 import pytest
 
 from uavstudy import InputError
-from uavstudy.book import chapter_notebooks, declared_parameters, parse_params, reproduce
+from uavstudy.book import (RECORD_KEY, build_book, chapter_notebooks, declared_parameters,
+                           parameter_table, parse_params, reproduce, select_chapters,
+                           write_findings)
+
+REPO = Path(__file__).resolve().parents[1]
+
+TINY_CONFIG = """\
+title: tiny
+only_build_toc_files: true
+exclude_patterns: [_build, data, reruns, "**.ipynb_checkpoints", book/_ext]
+execute:
+  execute_notebooks: "off"
+parse:
+  myst_enable_extensions: [dollarmath, colon_fence]
+sphinx:
+  extra_extensions: [sphinx-mathjax-offline]
+  local_extensions:
+    studybook: book/_ext
+"""
+TINY_TOC = """\
+format: jb-book
+root: book/intro
+chapters:
+  - file: notebooks/01_tiny
+  - file: book/record
+"""
+INTRO = """\
+# Tiny
+
+```{findings} ../data/results/findings.json
+```
+"""
+RECORD_PAGE = """\
+# The record
+
+```{execution-times}
+```
+
+```{execution-environment}
+```
+
+```{data-manifest}
+```
+"""
 
 
-def _tiny_study(root, body="print('value', x * 2)"):
-    (root / "_config.yml").write_text("title: tiny\n")
+def _md(text):
+    return nbformat.v4.new_markdown_cell(text)
+
+
+def _tiny_study(root, body="print('value', x * 2)", book=False):
+    """A study with one chapter (``x``, and a second parameter ``label``)."""
+    (root / "_config.yml").write_text(TINY_CONFIG if book else "title: tiny\n")
     (root / "notebooks").mkdir()
-    (root / "data").mkdir()
+    (root / "data" / "results").mkdir(parents=True)
     (root / "data" / "keep.txt").write_text("data")
     nb = nbformat.v4.new_notebook()
-    params = nbformat.v4.new_code_cell("x = 1")
+    params = nbformat.v4.new_code_cell("x = 1  # the number to double\nlabel = 'plain'")
     params.metadata["tags"] = ["parameters"]
-    nb.cells = [params, nbformat.v4.new_code_cell(body)]
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nb.cells = [_md("# Chapter one\n\nMath $a^2$."), params, nbformat.v4.new_code_cell(body)]
+    if book:
+        nb.cells += [
+            _md("```{exercise} Double it\n:label: ex-double\n\nWhat is twice 21?\n```"),
+            _md("```{solution-start} ex-double\n```\nTHE_SOLUTION_TEXT follows."),
+            nbformat.v4.new_code_cell("answer = 2 * 21\nprint('SOLUTION_OUTPUT', answer)"),
+            _md("```{solution-end}\n```"),
+            _md("AFTER_THE_SOLUTION."),
+        ]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
     path = root / "notebooks" / "01_tiny.ipynb"
     nbformat.write(nb, path)
+    if book:
+        (root / "_toc.yml").write_text(TINY_TOC)
+        (root / "book" / "_ext").mkdir(parents=True)
+        shutil.copy(REPO / "book" / "_ext" / "studybook.py", root / "book" / "_ext")
+        (root / "book" / "intro.md").write_text(INTRO)
+        (root / "book" / "record.md").write_text(RECORD_PAGE)
+        import hashlib
+
+        digest = hashlib.sha256(b"data").hexdigest()
+        (root / "data" / "MANIFEST.json").write_text(json.dumps(
+            [{"file": "keep.txt", "generator": "none", "seed": 0, "n_uavs": 1,
+              "sha256": digest}]))
+        write_findings(root / "data" / "results" / "findings.json",
+                       ["HEADLINE_ONE is $x^2$ small.", "HEADLINE_TWO."],
+                       {"reproduced": 7, "not reproduced": 13}, source="test")
     return path
 
 
 def _printed(path):
+    """Everything the notebook's code cells printed."""
     nb = nbformat.read(path, as_version=4)
-    return "".join(o.get("text", "") for o in nb.cells[-1].outputs)
+    return "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code"
+                   for o in c.outputs)
 
+
+def _quiet(*_):
+    return None
+
+
+# --- parameters and chapter names --------------------------------------------------------
 
 def test_parse_params_reads_yaml_values():
     assert parse_params(["n_uavs=200", "seed=7", "values=[0.5, 0.7]", "name=flight"]) == {
@@ -46,23 +135,106 @@ def test_every_chapter_declares_parameters():
         assert declared_parameters(nb), f"{nb.name} has no parameters cell"
 
 
+def test_chapters_match_exactly_or_by_unique_prefix(tmp_path):
+    names = ["01_data_generation", "02_activation_comparison", "03_ablations", "04_icdab"]
+    notebooks = [tmp_path / f"{n}.ipynb" for n in names]
+    pick = lambda *only: [nb.stem for nb in select_chapters(notebooks, list(only))]  # noqa: E731
+    assert pick("04") == ["04_icdab"]
+    assert pick("02_activation_comparison.ipynb", "01_data") == names[:2]  # book order
+    assert pick() == names
+    with pytest.raises(InputError, match=r"--only '0' is ambiguous: it begins 01_data_gen.*"
+                                         r"04_icdab; valid: 01_data_generation"):
+        select_chapters(notebooks, ["0"], argument="--only")
+    with pytest.raises(InputError, match="only 'zz' names no chapter; valid: 01_data"):
+        select_chapters(notebooks, ["zz"])
+
+
+def test_parameter_table_keeps_defaults_and_comments(tmp_path):
+    path = _tiny_study(tmp_path)
+    assert parameter_table(path) == [
+        {"name": "x", "default": "1", "help": "the number to double"},
+        {"name": "label", "default": "'plain'", "help": ""}]
+
+
+def test_list_params_prints_defaults_and_comments(capsys, monkeypatch):
+    from uavstudy.cli import main
+
+    monkeypatch.chdir(REPO)
+    assert main(["reproduce", "--list-params", "--only", "04"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "04_icdab_safe_radius"
+    assert any(re.match(r"  safe_distance = 0\.5 +# metres", line) for line in out), out
+
+
+# --- runs --------------------------------------------------------------------------------
+
 @pytest.mark.slow
-def test_custom_run_goes_elsewhere_and_default_run_is_in_place(tmp_path):
+def test_custom_run_goes_elsewhere_and_default_run_is_in_place(tmp_path, capfd):
     path = _tiny_study(tmp_path)
     before = path.read_bytes()
     out = tmp_path / "custom"
-    done = reproduce(params={"x": 21}, out=out, root=tmp_path, log=lambda *_: None)
+    done = reproduce(params={"x": 21}, out_dir=out, root=tmp_path, log=_quiet)
     assert done == [out / "notebooks" / "01_tiny.ipynb"]
     assert "value 42" in _printed(done[0])
     assert (out / "data" / "keep.txt").read_text() == "data"
     assert path.read_bytes() == before  # the record is untouched
-    reproduce(root=tmp_path, log=lambda *_: None)
-    assert "value 2" in _printed(path)
+    rerun = json.loads((out / "rerun.json").read_text())
+    assert rerun["chapters"]["01_tiny"]["parameters"] == {"x": 21}
+    reproduce(root=tmp_path, log=_quiet)
+    assert "value 2\n" in _printed(path)
+    # the kernels talk over local sockets: no "running over TCP without encryption" warning
+    assert "encryption" not in capfd.readouterr().err
+
+
+@pytest.mark.slow
+def test_execution_is_recorded_in_the_notebook(tmp_path):
+    path = _tiny_study(tmp_path)
+    reproduce(root=tmp_path, log=_quiet)
+    meta = nbformat.read(path, as_version=4).metadata
+    record = meta[RECORD_KEY]
+    assert record["data_sha256"]["keep.txt"] == (
+        "3a6eb0790f39ac87c94f3856b2dd2c5d110e6811602261a9a923d3bb23adc8b7")
+    env = record["environment"]
+    assert env["python"].split()[0] == meta["language_info"]["version"]  # the kernel's
+    assert "uavstudy" in env["packages"] and "numpy" in env["packages"]
+    assert env["machine"]["cpu_count"] >= 1
+    assert set(record) >= {"commit", "worktree_clean", "environment", "data_sha256"}
+    assert meta["papermill"]["duration"] > 0
+
+
+@pytest.mark.slow
+def test_a_rerun_folder_is_reused_and_keeps_what_it_had(tmp_path):
+    path = _tiny_study(tmp_path)
+    second = tmp_path / "notebooks" / "02_more.ipynb"
+    nb = nbformat.read(path, as_version=4)
+    nb.cells[2] = nbformat.v4.new_code_cell(
+        "print(open('../data/made.txt').read(), label)")
+    nbformat.write(nb, second)
+    first = nbformat.read(path, as_version=4)
+    first.cells[2] = nbformat.v4.new_code_cell(
+        "open('../data/made.txt', 'w').write(str(x))\nprint('value', x * 2)")
+    nbformat.write(first, path)
+    out = tmp_path / "rerun"
+    reproduce(params={"x": 5}, out_dir=out, only=["01"], root=tmp_path, log=_quiet)
+    reproduce(params={"label": "fancy"}, out_dir=out, only=["02"], root=tmp_path, log=_quiet)
+    assert "value 10" in _printed(out / "notebooks" / "01_tiny.ipynb")  # kept
+    assert "5 fancy" in _printed(out / "notebooks" / "02_more.ipynb")  # read chapter 1's data
+    rerun = json.loads((out / "rerun.json").read_text())
+    assert {k: v["parameters"] for k, v in rerun["chapters"].items()} == {
+        "01_tiny": {"x": 5}, "02_more": {"label": "fancy"}}
+    assert not (tmp_path / "data" / "made.txt").exists()  # the record's data untouched
+    # at the defaults too, into a folder; a parameter given at its default is no change
+    full = tmp_path / "full"
+    reproduce(out_dir=full, root=tmp_path, log=_quiet)
+    reproduce(params={"x": 1}, out_dir=full, only=["01_tiny"], root=tmp_path, log=_quiet)
+    chapters = json.loads((full / "rerun.json").read_text())["chapters"]
+    assert chapters == {k: {**v, "parameters": {}} for k, v in chapters.items()}
+    assert sorted(chapters) == ["01_tiny", "02_more"]
 
 
 def test_unknown_parameter_is_refused_before_anything_runs(tmp_path):
     _tiny_study(tmp_path)
-    with pytest.raises(InputError, match=r"declares parameter\(s\) y; valid: x"):
+    with pytest.raises(InputError, match=r"declares parameter\(s\) y; valid: label, x"):
         reproduce(params={"y": 1}, root=tmp_path)
     assert not (tmp_path / "reruns").exists()
 
@@ -72,16 +244,120 @@ def test_failed_notebook_keeps_the_stored_one(tmp_path):
     path = _tiny_study(tmp_path, body="raise ValueError('broken on purpose')")
     before = path.read_bytes()
     with pytest.raises(InputError, match="01_tiny.ipynb failed in cell .*ValueError: broken on purpose"):
-        reproduce(root=tmp_path, log=lambda *_: None)
+        reproduce(root=tmp_path, log=_quiet)
     assert path.read_bytes() == before
     assert sorted(p.name for p in (tmp_path / "notebooks").iterdir()) == ["01_tiny.ipynb"]
 
 
-def test_nonempty_out_folder_is_refused(tmp_path):
+def test_a_folder_that_is_no_rerun_folder_is_refused(tmp_path):
     _tiny_study(tmp_path)
     (tmp_path / "busy").mkdir()
     (tmp_path / "busy" / "x").write_text("")
-    with pytest.raises(InputError, match="not empty"):
-        reproduce(params={"x": 2}, out=tmp_path / "busy", root=tmp_path)
-    with pytest.raises(InputError, match="no chapter notebook 'zz'"):
+    with pytest.raises(InputError, match="is not empty and is not a rerun folder"):
+        reproduce(params={"x": 2}, out_dir=tmp_path / "busy", root=tmp_path)
+    with pytest.raises(InputError, match="inside the study's own record"):
+        reproduce(params={"x": 2}, out_dir=tmp_path / "notebooks", root=tmp_path)
+    with pytest.raises(InputError, match="only 'zz' names no chapter"):
         reproduce(only=["zz"], root=tmp_path)
+    assert sorted(p.name for p in (tmp_path / "busy").iterdir()) == ["x"]
+
+
+def test_the_out_alias_still_works(tmp_path):
+    from uavstudy.cli import build_parser
+
+    args = build_parser().parse_args(["reproduce", "--out", "somewhere"])
+    assert args.out_dir == "somewhere"
+    _tiny_study(tmp_path)
+    with pytest.warns(DeprecationWarning, match="out_dir"), \
+            pytest.raises(InputError, match="declares parameter"):
+        reproduce(params={"nope": 1}, out=tmp_path / "r", root=tmp_path)
+
+
+# --- the findings record -----------------------------------------------------------------
+
+def test_write_findings_checks_its_input(tmp_path):
+    path = write_findings(tmp_path / "f.json", ["One."], {"reproduced": 2}, source="nb")
+    assert json.loads(path.read_text()) == {
+        "schema_version": 1, "source": "nb", "headlines": ["One."],
+        "verdict_counts": {"reproduced": 2, "not reproduced": 0, "not determinable": 0}}
+    with pytest.raises(InputError, match="unknown verdict.*maybe"):
+        write_findings(tmp_path / "g.json", ["One."], {"maybe": 1})
+    with pytest.raises(InputError, match=r"verdict_counts\['reproduced'\] must be an integer"):
+        write_findings(tmp_path / "g.json", ["One."], {"reproduced": -1})
+    with pytest.raises(InputError, match="headlines must be"):
+        write_findings(tmp_path / "g.json", [], {})
+    assert not (tmp_path / "g.json").exists()
+
+
+# --- the tiny book, built ----------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def tiny_book(tmp_path_factory):
+    """The tiny study executed in place, its teacher and student books, and a rerun's book."""
+    root = tmp_path_factory.mktemp("tinybook")
+    _tiny_study(root, book=True)
+    reproduce(root=root, log=_quiet)
+    teacher = build_book(root=root, log=_quiet).parent
+    student = build_book(root=root, student=True, log=_quiet).parent
+    rerun = root / "reruns" / "r1"
+    reproduce(params={"x": 21}, out_dir=rerun, root=root, log=_quiet)
+    rerun_html = build_book(root=rerun, strict=False, log=_quiet).parent
+    return {"root": root, "teacher": teacher, "student": student, "rerun": rerun_html}
+
+
+def _page(html_dir, name):
+    return (html_dir / name).read_text(encoding="utf-8")
+
+
+@pytest.mark.slow
+def test_solutions_are_folded_for_teachers_and_absent_for_students(tiny_book):
+    teacher = _page(tiny_book["teacher"], "notebooks/01_tiny.html")
+    solution = re.search(r'<div class="solution[^"]*"[^>]*>.*?SOLUTION_OUTPUT 42', teacher,
+                         re.S)
+    assert solution, "the gated code cell and its output are inside the solution"
+    assert "dropdown" in solution.group(0).split(">")[0]  # folded until opened
+    assert "THE_SOLUTION_TEXT" in teacher
+    student = _page(tiny_book["student"], "notebooks/01_tiny.html")
+    assert tiny_book["student"] == tiny_book["root"] / "_build" / "student" / "html"
+    for gone in ("SOLUTION_OUTPUT", "THE_SOLUTION_TEXT", "answer = 2", 'class="solution'):
+        assert gone not in student
+    assert "What is twice 21?" in student and "AFTER_THE_SOLUTION" in student
+
+
+@pytest.mark.slow
+def test_the_findings_box_renders_the_record(tiny_book):
+    intro = _page(tiny_book["teacher"], "book/intro.html")
+    box = re.search(r'<div class="findings[^"]*admonition">.*?</div>', intro, re.S).group(0)
+    assert "What the study finds" in box
+    assert re.search(r"Of the paper.s 20 claims: <strong>7</strong> reproduced, "
+                     r"<strong>13</strong> not reproduced, <strong>0</strong> not determinable",
+                     box)
+    assert "HEADLINE_ONE" in box and "HEADLINE_TWO" in box
+    assert 'class="math' in box  # the headline's MyST is parsed
+
+
+@pytest.mark.slow
+def test_the_record_page_states_the_executing_environment(tiny_book):
+    page = _page(tiny_book["teacher"], "book/record.html")
+    record = nbformat.read(tiny_book["root"] / "notebooks" / "01_tiny.ipynb", as_version=4)
+    env = record.metadata[RECORD_KEY]["environment"]
+    assert env["python"] in page
+    assert f"<td><p>numpy</p></td>\n<td><p>{env['packages']['numpy']}</p></td>" in page
+    assert "as in the manifest" in page and ">matches<" in page
+    assert "Chapter one" in page  # the chapter's title, linked
+    duration = record.metadata["papermill"]["duration"]
+    assert f"{duration:.1f}" in page
+
+
+@pytest.mark.slow
+def test_a_rerun_book_carries_its_banner_on_every_page(tiny_book):
+    pages = [p for p in sorted(tiny_book["rerun"].rglob("*.html")) if "_static" not in p.parts]
+    assert len(pages) >= 4  # intro, chapter, record page, search, index
+    for page in pages:
+        text = page.read_text(encoding="utf-8")
+        if "http-equiv=\"Refresh\"" in text:
+            continue  # the index redirect
+        assert "A rerun, not the study" in text and "01_tiny</b> with x = 21" in text, page
+    record = _page(tiny_book["teacher"], "notebooks/01_tiny.html")
+    assert "A rerun" not in record
+    assert "value 42" in _page(tiny_book["rerun"], "notebooks/01_tiny.html")

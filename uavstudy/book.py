@@ -1,15 +1,31 @@
-"""Running the book: papermill executions and the Jupyter Book build (SPEC section 4).
+"""Running the book: papermill executions, their records, and the Jupyter Book builds.
 
 ``uavstudy reproduce`` executes every chapter notebook in order with its
-default parameters, in place: the stored outputs are the study's record.
-With parameters, the chapters run on copies in a separate folder (their own
-``data/`` included), so a custom run never overwrites the committed record.
+default parameters, in place: the stored outputs are the study's record (see
+the book's "Methods and decisions", section on the record). Each executed
+notebook keeps, in its metadata under ``uavstudy``, what the reproducibility
+page states: the commit, the environment (Python, packages, BLAS, machine)
+and the SHA-256 of the data files when it finished. nbval ignores notebook
+metadata, so the record stays checkable.
+
+A rerun (``--param`` or ``--out-dir``) works in a folder of its own: a copy
+of the book (notebooks, ``data/``, pages, configuration) with a
+``rerun.json`` that names the chapters rerun and the parameters that differ
+from the record. The folder can be reused (chapter 1, then chapter 4): each
+run keeps what the earlier ones wrote. Its book carries that list as a
+banner on every page.
 """
 from __future__ import annotations
 
+import ast
+import contextlib
+import json
+import numbers
+import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from datetime import datetime, timezone
 from pathlib import Path
@@ -17,9 +33,22 @@ from pathlib import Path
 from ._checks import InputError
 
 __all__ = ["project_root", "chapter_notebooks", "parse_params", "declared_parameters",
-           "reproduce", "build_book"]
+           "parameter_table", "select_chapters", "reproduce", "build_book", "built_html",
+           "execution_environment", "git_state", "data_digests", "write_findings",
+           "RECORD_KEY", "RERUN_FILE"]
 
 KERNEL = "python3"
+#: Metadata key of the execution record in every executed notebook.
+RECORD_KEY = "uavstudy"
+#: The file that marks a rerun folder and lists what was rerun.
+RERUN_FILE = "rerun.json"
+#: What a rerun folder copies from the study besides its notebooks and data.
+BOOK_FILES = ("_config.yml", "_toc.yml", "book")
+#: The verdicts the findings record counts (uavstudy.reproduction.VERDICTS).
+FINDINGS_VERDICTS = ("reproduced", "not reproduced", "not determinable")
+#: Debian's packages for ``uavstudy book --pdf`` (xelatex, Sphinx's LaTeX, its fonts).
+TEX_PACKAGES = ("latexmk", "texlive-xetex", "texlive-latex-recommended", "texlive-latex-extra",
+                "texlive-fonts-recommended", "fonts-freefont-otf", "tex-gyre")
 
 
 def project_root(start=None) -> Path:
@@ -38,7 +67,7 @@ def project_root(start=None) -> Path:
 
 def chapter_notebooks(root: Path) -> list[Path]:
     """The chapter notebooks in book order (``notebooks/NN_*.ipynb``)."""
-    return sorted((root / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    return sorted((Path(root) / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 
 
 def _require(module: str):
@@ -67,25 +96,224 @@ def parse_params(pairs) -> dict:
     return params
 
 
+def parameter_table(notebook: Path) -> list[dict]:
+    """The ``parameters`` cell of a notebook: name, default (as written) and comment, in order."""
+    pm = _require("papermill")
+    return [{"name": name, "default": info["default"], "help": info.get("help") or ""}
+            for name, info in pm.inspect_notebook(str(notebook)).items()]
+
+
 def declared_parameters(notebook: Path) -> dict:
     """The parameters a notebook's ``parameters`` cell declares, with their defaults."""
-    pm = _require("papermill")
-    return {name: info["default"] for name, info in pm.inspect_notebook(str(notebook)).items()}
+    return {row["name"]: row["default"] for row in parameter_table(notebook)}
 
 
-def _select(notebooks: list[Path], only) -> list[Path]:
+def select_chapters(notebooks: list[Path], only, argument: str = "only") -> list[Path]:
+    """The chapters named by ``only``: each name matches a chapter exactly or by unique prefix.
+
+    ``argument`` is how the error messages name the choice (``--only`` on the command line).
+    """
     if not only:
-        return notebooks
+        return list(notebooks)
+    stems = [nb.stem for nb in notebooks]
     chosen = []
     for name in only:
-        match = [nb for nb in notebooks if name in (nb.name, nb.stem) or nb.stem.startswith(name)]
+        exact = [nb for nb in notebooks if name in (nb.name, nb.stem)]
+        match = exact or [nb for nb in notebooks if nb.stem.startswith(name)]
         if not match:
-            raise InputError(f"no chapter notebook {name!r}; valid: {', '.join(nb.stem for nb in notebooks)}")
+            raise InputError(f"{argument} {name!r} names no chapter; valid: {', '.join(stems)}")
+        if len(match) > 1:
+            raise InputError(f"{argument} {name!r} is ambiguous: it begins "
+                             f"{', '.join(nb.stem for nb in match)}; valid: {', '.join(stems)}")
         chosen.extend(m for m in match if m not in chosen)
     return [nb for nb in notebooks if nb in chosen]
 
 
-def reproduce(params: dict | None = None, out=None, only=None, root=None, log=print) -> list[Path]:
+# --- what a record states ----------------------------------------------------------------
+
+_ENVIRONMENT_SCRIPT = r"""
+import json, os, platform, re, sys
+from importlib import metadata
+
+def version(name):
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:
+        return None
+
+names = ["uavstudy"]
+for req in metadata.requires("uavstudy") or []:
+    if "extra ==" not in req:
+        names.append(re.match(r"[A-Za-z0-9_.-]+", req).group(0))
+names += ["papermill", "nbclient", "ipykernel", "jupyter_client"]
+packages = {n: version(n) for n in names if version(n)}
+blas = []
+try:
+    import numpy, threadpoolctl
+    blas = [{k: info.get(k) for k in ("internal_api", "version", "architecture", "num_threads")}
+            for info in threadpoolctl.threadpool_info() if info.get("user_api") == "blas"]
+except Exception:
+    pass
+model = None
+try:
+    with open("/proc/cpuinfo") as fh:
+        model = next((l.split(":", 1)[1].strip() for l in fh if l.startswith("model name")), None)
+except OSError:
+    pass
+try:
+    memory = round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1)
+except (ValueError, OSError, AttributeError):
+    memory = None
+print(json.dumps({
+    "python": platform.python_version() + " (" + platform.python_implementation() + ")",
+    "packages": packages,
+    "blas": blas,
+    "machine": {"platform": platform.platform(), "machine": platform.machine(),
+                "processor": model or platform.processor() or None,
+                "cpu_count": os.cpu_count(), "memory_gib": memory},
+}))
+"""
+
+
+def _kernel_python(kernel: str = KERNEL) -> str:
+    """The interpreter the notebooks' kernel runs (its kernelspec), or this one."""
+    try:
+        from jupyter_client.kernelspec import KernelSpecManager
+
+        argv = KernelSpecManager().get_kernel_spec(kernel).argv
+    except Exception:  # no such kernelspec: papermill will say so when it starts
+        return sys.executable
+    exe = argv[0] if argv else sys.executable
+    if exe in ("python", "python3", "{python}"):
+        return sys.executable
+    return shutil.which(exe) or exe
+
+
+def execution_environment(kernel: str = KERNEL) -> dict:
+    """Python, packages, BLAS and machine, as seen by the interpreter of the kernel."""
+    done = subprocess.run([_kernel_python(kernel), "-c", _ENVIRONMENT_SCRIPT],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        raise InputError(f"cannot read the kernel's environment: "
+                         f"{(done.stderr.strip().splitlines() or ['no message'])[-1]}")
+    return json.loads(done.stdout)
+
+
+def git_state(root: Path) -> dict:
+    """The commit of ``root`` and whether tracked files differ from it (None outside git)."""
+    def git(*args):
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True)
+
+    try:
+        head = git("rev-parse", "HEAD")
+    except OSError:
+        return {"commit": None, "worktree_clean": None}
+    if head.returncode != 0:
+        return {"commit": None, "worktree_clean": None}
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return {"commit": head.stdout.strip(), "worktree_clean": not status.stdout.strip()}
+
+
+def data_digests(data_dir: Path) -> dict:
+    """SHA-256 of every file in ``data_dir`` (recursively), by path relative to it."""
+    from ._io import sha256
+
+    data_dir = Path(data_dir)
+    if not data_dir.is_dir():
+        return {}
+    return {p.relative_to(data_dir).as_posix(): sha256(p)
+            for p in sorted(data_dir.rglob("*")) if p.is_file() and p.name != "MANIFEST.json"
+            and not any(part.startswith(".") for part in p.relative_to(data_dir).parts)}
+
+
+def _record_execution(path: Path, record: dict) -> None:
+    """Store ``record`` in the notebook's metadata (in place; the file is a temporary one)."""
+    nbformat = _require("nbformat")
+    nb = nbformat.read(str(path), as_version=4)
+    nb.metadata[RECORD_KEY] = record
+    nbformat.write(nb, str(path))
+
+
+# --- running the notebooks ---------------------------------------------------------------
+
+@contextlib.contextmanager
+def _ipc_kernels():
+    """A kernel manager class whose kernels talk over local sockets (IPC), not TCP.
+
+    ipykernel warns at every start that a TCP kernel without CurveZMQ keys is
+    unencrypted; local sockets in a private folder need no such warning.
+    """
+    from jupyter_client.manager import KernelManager
+
+    folder = tempfile.mkdtemp(prefix="uavstudy-kernel-")
+
+    class IPCKernelManager(KernelManager):
+        def __init__(self, **kwargs):
+            kwargs.setdefault("transport", "ipc")
+            kwargs.setdefault("ip", os.path.join(folder, "kernel"))
+            super().__init__(**kwargs)
+
+    try:
+        yield IPCKernelManager
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _literal(source: str):
+    """The value of a default as written in a parameters cell, or the text if not a literal."""
+    try:
+        return ast.literal_eval(source)
+    except (ValueError, SyntaxError):
+        return source
+
+
+def _outside_paths(declared: dict, root: Path) -> dict:
+    """Defaults that are relative paths out of the study's folder, made absolute.
+
+    A rerun runs in another folder, so ``../../shared/...`` would point elsewhere; the
+    same file, named absolutely, is not a changed parameter.
+    """
+    fixed = {}
+    for name, source in declared.items():
+        value = _literal(source)
+        if isinstance(value, str) and value.startswith("../"):
+            target = (root / "notebooks" / value).resolve()
+            if root not in target.parents:
+                fixed[name] = str(target)
+    return fixed
+
+
+def _prepare_rerun_folder(root: Path, out_dir: Path, log) -> dict:
+    """Create the rerun folder (a copy of the book) or reopen one; return its rerun record."""
+    own = [root / name for name in ("notebooks", "data", "book")]
+    if out_dir == root or any(folder == out_dir or folder in out_dir.parents for folder in own):
+        raise InputError(f"output folder {str(out_dir)!r} is inside the study's own record")
+    marker = out_dir / RERUN_FILE
+    if marker.is_file():
+        log(f"rerun into {out_dir} (reusing it: earlier chapters and data are kept)")
+        return json.loads(marker.read_text(encoding="utf-8"))
+    if out_dir.exists() and any(out_dir.iterdir()):
+        raise InputError(f"output folder {str(out_dir)!r} exists, is not empty and is not a "
+                         f"rerun folder (no {RERUN_FILE}); choose a new or empty folder")
+    (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
+    for nb in chapter_notebooks(root):
+        shutil.copy2(nb, out_dir / "notebooks" / nb.name)
+    if (root / "data").is_dir():
+        shutil.copytree(root / "data", out_dir / "data", dirs_exist_ok=True)
+    ignore = shutil.ignore_patterns("__pycache__", ".*")
+    for name in BOOK_FILES:
+        source = root / name
+        if source.is_dir():
+            shutil.copytree(source, out_dir / name, ignore=ignore, dirs_exist_ok=True)
+        elif source.is_file():
+            shutil.copy2(source, out_dir / name)
+    log(f"rerun into {out_dir} (the committed notebooks are left as they are)")
+    return {"schema_version": 1, "record": {"folder": str(root), **git_state(root)},
+            "chapters": {}}
+
+
+def reproduce(params: dict | None = None, out_dir=None, only=None, root=None, log=print,
+              *, out=None) -> list[Path]:
     """Execute the chapter notebooks in order with papermill.
 
     Parameters
@@ -93,87 +321,236 @@ def reproduce(params: dict | None = None, out=None, only=None, root=None, log=pr
     params : dict, optional
         Parameter overrides. Each must be declared by at least one chosen
         notebook; a notebook receives the ones it declares. With overrides the
-        run happens in ``out`` (default ``reruns/<UTC time>``), on copies.
-    out : path, optional
-        Folder for a custom run; must not exist yet or be empty.
+        run happens in a rerun folder (``out_dir``, default ``reruns/<UTC time>``).
+    out_dir : path, optional
+        A rerun folder: new, empty, or one an earlier rerun made (it is reused:
+        its other chapters and data are kept). Without ``params`` the chosen
+        chapters rerun there at their defaults.
     only : list of str, optional
-        Notebook names or stems to run (default: all, in book order).
+        Chapters to run, each named exactly (file name or stem) or by a unique
+        prefix (default: all, in book order).
     root : path, optional
         The study's folder (default: found from the current directory).
     log : callable
         Progress messages.
+    out : path, optional
+        Deprecated name of ``out_dir``.
 
     Returns
     -------
     list of Path
         The executed notebooks.
     """
+    if out is not None:
+        import warnings
+
+        warnings.warn("reproduce(out=...) is deprecated; use out_dir=", DeprecationWarning,
+                      stacklevel=2)
+        out_dir = out if out_dir is None else out_dir
     pm = _require("papermill")
     root = Path(root).resolve() if root else project_root()
-    notebooks = _select(chapter_notebooks(root), only)
+    notebooks = select_chapters(chapter_notebooks(root), only)
     if not notebooks:
         raise InputError(f"no chapter notebooks in {root / 'notebooks'}")
     params = dict(params or {})
     declared = {nb: declared_parameters(nb) for nb in notebooks}
-    unknown = sorted(set(params) - set().union(*map(set, declared.values())))
+    valid = set().union(*map(set, declared.values()))
+    unknown = sorted(set(params) - valid)
     if unknown:
-        valid = ", ".join(sorted(set().union(*map(set, declared.values()))))
-        raise InputError(f"no chosen notebook declares parameter(s) {', '.join(unknown)}; valid: {valid}")
-    if out is not None and not params:
-        raise InputError("--out is for runs with --param; a run at the defaults updates the record in place")
+        raise InputError(f"no chosen notebook declares parameter(s) {', '.join(unknown)}; "
+                         f"valid: {', '.join(sorted(valid))}")
 
-    if params:
+    rerun = None
+    if params and out_dir is None:
         stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
-        out = Path(out) if out is not None else root / "reruns" / stamp
-        if out.exists() and any(out.iterdir()):
-            raise InputError(f"output folder {str(out)!r} exists and is not empty")
-        (out / "notebooks").mkdir(parents=True, exist_ok=True)
-        if (root / "data").is_dir():
-            shutil.copytree(root / "data", out / "data", dirs_exist_ok=True)
-        log(f"custom run into {out} (the committed notebooks are left as they are)")
-        work = out / "notebooks"
+        out_dir = root / "reruns" / stamp
+    if out_dir is not None:
+        out_dir = Path(out_dir).resolve()
+        rerun = _prepare_rerun_folder(root, out_dir, log)
+        work = out_dir / "notebooks"
     else:
         work = root / "notebooks"
 
+    state = git_state(root)
+    environment = execution_environment()
     done = []
     total = len(notebooks)
-    for number, nb in enumerate(notebooks, start=1):
-        mine = {k: v for k, v in params.items() if k in declared[nb]}
-        target = work / nb.name
-        tmp = work / f".{nb.stem}.running.ipynb"
-        shown = ", ".join(f"{k}={v!r}" for k, v in mine.items())
-        log(f"[{number}/{total}] {nb.name}" + (f" with {shown}" if shown else ""))
-        started = time.perf_counter()
-        try:
-            pm.execute_notebook(str(nb), str(tmp), parameters=mine or None, kernel_name=KERNEL,
-                                cwd=str(work), progress_bar=sys.stderr.isatty())
-        except pm.PapermillExecutionError as exc:
-            tmp.unlink(missing_ok=True)
-            raise InputError(f"{nb.name} failed in cell {exc.exec_count}: {exc.ename}: "
-                             f"{str(exc.evalue).splitlines()[0] if exc.evalue else ''}") from None
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
-        tmp.replace(target)  # a failed run never replaces the stored notebook
-        log(f"      done in {time.perf_counter() - started:.1f} s")
-        done.append(target)
+    with _ipc_kernels() as kernel_manager:
+        for number, nb in enumerate(notebooks, start=1):
+            mine = {k: v for k, v in params.items() if k in declared[nb]}
+            changed = {k: v for k, v in mine.items() if _literal(declared[nb][k]) != v}
+            run_params = dict(mine)
+            if rerun is not None:
+                run_params = {**_outside_paths(declared[nb], root), **mine}
+            target = work / nb.name
+            tmp = work / f".{nb.stem}.running.ipynb"
+            shown = ", ".join(f"{k}={v!r}" for k, v in mine.items())
+            log(f"[{number}/{total}] {nb.name}" + (f" with {shown}" if shown else ""))
+            started = time.perf_counter()
+            try:
+                pm.execute_notebook(str(nb), str(tmp), parameters=run_params or None,
+                                    kernel_name=KERNEL, cwd=str(work),
+                                    progress_bar=sys.stderr.isatty(),
+                                    kernel_manager_class=kernel_manager)
+                _record_execution(tmp, {**state, "environment": environment,
+                                        "data_sha256": data_digests(work.parent / "data")})
+            except pm.PapermillExecutionError as exc:
+                tmp.unlink(missing_ok=True)
+                raise InputError(f"{nb.name} failed in cell {exc.exec_count}: {exc.ename}: "
+                                 f"{str(exc.evalue).splitlines()[0] if exc.evalue else ''}"
+                                 ) from None
+            except BaseException:
+                tmp.unlink(missing_ok=True)
+                raise
+            tmp.replace(target)  # a failed run never replaces the stored notebook
+            log(f"      done in {time.perf_counter() - started:.1f} s")
+            done.append(target)
+            if rerun is not None:
+                from ._io import write_text_atomic
+
+                rerun["chapters"][nb.stem] = {
+                    "parameters": changed,
+                    "executed_at": datetime.now(timezone.utc).isoformat(timespec="seconds")}
+                write_text_atomic(out_dir / RERUN_FILE, json.dumps(rerun, indent=2) + "\n")
     return done
 
 
-def build_book(root=None, strict: bool = True) -> Path:
-    """Build the HTML book with Jupyter Book 1 (execution off) and return its index page.
+# --- building the book -------------------------------------------------------------------
 
-    With ``strict`` (default) warnings are errors: ``jupyter-book build . -W -n --keep-going``.
+def built_html(root=None) -> Path | None:
+    """The built HTML book of ``root`` (``_build/html``), or None if it is not built."""
+    root = Path(root).resolve() if root else project_root()
+    html = root / "_build" / "html"
+    return html if (html / "index.html").is_file() else None
+
+
+def _sphinx_build(source: Path, outdir: Path, builder: str, overrides: dict,
+                  strict: bool) -> int:
+    """Jupyter Book's Sphinx build of ``source`` into ``outdir`` (run in a fresh process)."""
+    from jupyter_book.sphinx import build_sphinx
+
+    confoverrides = {"external_toc_path": str(source / "_toc.yml"),
+                     "latex_individualpages": False, **overrides}
+    if strict:
+        confoverrides["nitpicky"] = True
+    result = build_sphinx(source, outdir, noconfig=True, path_config=str(source / "_config.yml"),
+                          confoverrides=confoverrides, builder=builder,
+                          warningiserror=strict, keep_going=strict)
+    if isinstance(result, Exception):
+        return 1
+    return int(result or 0)
+
+
+def _tex_missing() -> list[str]:
+    return [tool for tool in ("latexmk", "xelatex") if shutil.which(tool) is None]
+
+
+def build_book(root=None, strict: bool = True, *, student: bool = False, pdf: bool = False,
+               log=print) -> Path:
+    """Build the book with Jupyter Book 1 (execution off) and return what it made.
+
+    Parameters
+    ----------
+    root : path, optional
+        The book's folder: the study (default) or a rerun folder.
+    strict : bool
+        Warnings are errors, and references are checked (``-W -n --keep-going``).
+    student : bool
+        The student edition: the solutions are left out (sphinx-exercise's
+        ``hide_solutions``), into ``_build/student/html``.
+    pdf : bool
+        A PDF with Jupyter Book's LaTeX builder, into ``_build/latex``; needs
+        a TeX installation (Debian: :data:`TEX_PACKAGES`).
+
+    Returns
+    -------
+    Path
+        The index page of the HTML book, or the PDF.
     """
     _require("jupyter_book")
     root = Path(root).resolve() if root else project_root()
-    exe = Path(sys.executable).with_name("jupyter-book")
-    cmd = [str(exe) if exe.exists() else "jupyter-book", "build", str(root)]
-    if strict:
-        cmd += ["-W", "-n", "--keep-going"]
-    done = subprocess.run(cmd, cwd=root)
+    if pdf:
+        missing = _tex_missing()
+        if missing:
+            raise InputError(f"--pdf needs a TeX installation ({', '.join(missing)} not found); "
+                             f"on Debian: apt-get install {' '.join(TEX_PACKAGES)}")
+        exe = Path(sys.executable).with_name("jupyter-book")
+        cmd = [str(exe) if exe.exists() else "jupyter-book", "build", str(root),
+               "--builder", "pdflatex"]
+        if subprocess.run(cmd, cwd=root).returncode != 0:
+            raise InputError("the PDF build failed; see the messages above")
+        found = sorted((root / "_build" / "latex").glob("*.pdf"))
+        if not found:
+            raise InputError("the PDF build wrote no PDF; see the messages above")
+        log(f"PDF built: {found[0]}")
+        return found[0]
+    if student:
+        outdir = root / "_build" / "student" / "html"
+        overrides = {"hide_solutions": True}
+    else:
+        outdir = root / "_build" / "html"
+        overrides = {}
+    args = json.dumps({"source": str(root), "outdir": str(outdir), "builder": "html",
+                       "overrides": overrides, "strict": strict})
+    done = subprocess.run([sys.executable, "-m", "uavstudy.book", args], cwd=root)
     if done.returncode != 0:
-        raise InputError(f"the book build failed (exit {done.returncode}); see the messages above")
-    index = root / "_build" / "html" / "index.html"
-    print(f"book built: {index}")
+        raise InputError(f"the book build failed (exit {done.returncode}); "
+                         "see the messages above")
+    index = outdir / "index.html"
+    log(f"book built: {index}")
     return index
+
+
+# --- the findings record -----------------------------------------------------------------
+
+def write_findings(path, headlines, verdict_counts: dict, *, source: str = "") -> Path:
+    """Write the findings record that the introduction's box renders (``{findings}``).
+
+    Parameters
+    ----------
+    path : path
+        The JSON file (conventionally ``data/results/findings.json``).
+    headlines : list of str
+        Five or six headline results, each one sentence of MyST text whose numbers
+        come from the computation (format them where they are computed).
+    verdict_counts : dict
+        Count of claims per verdict: ``reproduced``, ``not reproduced``,
+        ``not determinable`` (missing verdicts count 0).
+    source : str
+        What wrote the record (a notebook name), stated in the record.
+
+    Returns
+    -------
+    Path
+    """
+    from ._io import write_text_atomic
+
+    headlines = list(headlines)
+    if not 1 <= len(headlines) <= 8 or not all(isinstance(h, str) and h.strip()
+                                                for h in headlines):
+        raise InputError("headlines must be 1 to 8 non-empty strings")
+    unknown = sorted(set(verdict_counts) - set(FINDINGS_VERDICTS))
+    if unknown:
+        raise InputError(f"verdict_counts has unknown verdict(s) {', '.join(unknown)}; valid: "
+                         f"{', '.join(FINDINGS_VERDICTS)}")
+    counts = {}
+    for verdict in FINDINGS_VERDICTS:
+        value = verdict_counts.get(verdict, 0)
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+            raise InputError(f"verdict_counts[{verdict!r}] must be an integer >= 0, got {value!r}")
+        counts[verdict] = int(value)
+    record = {"schema_version": 1, "source": source, "verdict_counts": counts,
+              "headlines": [h.strip() for h in headlines]}
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return write_text_atomic(path, json.dumps(record, indent=2) + "\n")
+
+
+def _main(argv) -> int:
+    """``python -m uavstudy.book '{json}'``: one Sphinx build in a process of its own."""
+    args = json.loads(argv[0])
+    return _sphinx_build(Path(args["source"]), Path(args["outdir"]), args["builder"],
+                         args["overrides"], args["strict"])
+
+
+if __name__ == "__main__":  # pragma: no cover - run by build_book in a subprocess
+    sys.exit(_main(sys.argv[1:]))

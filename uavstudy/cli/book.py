@@ -1,6 +1,8 @@
 """``uavstudy reproduce`` and ``uavstudy book``: run the notebooks, build the book."""
 from __future__ import annotations
 
+from ._common import add_alias
+
 
 def register(sub) -> None:
     """Add the book commands to the ``uavstudy`` parser."""
@@ -8,35 +10,64 @@ def register(sub) -> None:
         "reproduce", help="run every notebook of the book, then build it",
         description="Execute every chapter notebook in order with papermill at its default "
                     "parameters, in place (the committed record), then build the HTML book. "
-                    "With --param KEY=VALUE the notebooks run with new values into a separate "
-                    "output folder, so the committed record is never overwritten.")
+                    "With --param KEY=VALUE or --out-dir DIR the notebooks run in a rerun "
+                    "folder (default reruns/<time>) with its own copy of the book, built into "
+                    "DIR/_build/html with a banner naming the changed parameters; the committed "
+                    "record is never overwritten. A rerun folder can be reused: each run keeps "
+                    "the chapters and data the earlier ones wrote.")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                    help="override a notebook parameter (repeatable); VALUE is read as YAML")
-    p.add_argument("--out", default=None, metavar="DIR",
-                   help="folder for custom runs (default: reruns/<timestamp>); needs --param")
-    p.add_argument("--only", action="append", default=[], metavar="NOTEBOOK",
-                   help="run only this notebook (file name or stem, repeatable)")
+    p.add_argument("--out-dir", default=None, metavar="DIR",
+                   help="rerun folder: new, empty, or an earlier rerun's (reused); "
+                        "default with --param: reruns/<timestamp>")
+    add_alias(p, "--out", "--out-dir", dest="out_dir", metavar="DIR")
+    p.add_argument("--only", action="append", default=[], metavar="CHAPTER",
+                   help="run only this chapter: its file name, stem or a unique prefix "
+                        "such as 04 (repeatable)")
     p.add_argument("--no-build", action="store_true", help="run the notebooks but do not build the book")
+    p.add_argument("--list-params", action="store_true",
+                   help="print each chapter's parameters with their defaults and comments, and exit")
     p.set_defaults(func=_reproduce)
 
     b = sub.add_parser("book", help="build the HTML book from the stored notebooks",
                        description="Build the Jupyter Book (execution off: the stored outputs "
-                                   "are the record) with warnings as errors.")
+                                   "are the record) with warnings as errors, into _build/html.")
+    b.add_argument("--student", action="store_true",
+                   help="the student edition, without the solutions, into _build/student/html")
+    b.add_argument("--pdf", action="store_true",
+                   help="a PDF with Jupyter Book's LaTeX builder (needs TeX), into _build/latex")
     b.set_defaults(func=_book)
 
 
 def _reproduce(args) -> int:
-    from ..book import build_book, parse_params, reproduce
+    from ..book import (build_book, chapter_notebooks, parameter_table, parse_params,
+                        project_root, reproduce, select_chapters)
 
+    root = project_root()
+    chosen = select_chapters(chapter_notebooks(root), args.only, argument="--only")
+    if args.list_params:
+        for nb in chosen:
+            print(nb.stem)
+            rows = parameter_table(nb)
+            width = max((len(f"{r['name']} = {r['default']}") for r in rows), default=0)
+            for r in rows:
+                left = f"{r['name']} = {r['default']}"
+                print(f"  {left:<{width}}" + (f"   # {r['help']}" if r["help"] else ""))
+        return 0
     params = parse_params(args.param)
-    reproduce(params=params, out=args.out, only=args.only or None)
-    if not args.no_build and not params:
-        build_book()
+    done = reproduce(params=params, out_dir=args.out_dir,
+                     only=[nb.stem for nb in chosen] if args.only else None, root=root)
+    if args.no_build:
+        return 0
+    folder = done[0].parents[1]  # the study, or the rerun folder the notebooks ran in
+    # A rerun's book is built without -W: a reader's rerun should give a book, not fail on
+    # a cross-reference warning (the record's book is checked strictly in CI).
+    build_book(root=folder, strict=folder == root)
     return 0
 
 
 def _book(args) -> int:
     from ..book import build_book
 
-    build_book()
+    build_book(student=args.student, pdf=args.pdf)
     return 0
