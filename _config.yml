@@ -58,6 +58,9 @@ sphinx:
   config:
     bibtex_reference_style: author_year
     html_show_copyright: false
+    # light unless the reader switches (an empty mode is a console error in the theme)
+    html_context:
+      default_mode: light
     nb_merge_streams: true
     numfig: true
     suppress_warnings: ["mystnb.unknown_mime_type"]
@@ -72,3 +75,14 @@ sphinx:
     autodoc_typehints: signature
     numpydoc_show_class_members: false
     numpydoc_xref_param_type: false
+    # Other projects' types cannot be linked offline (no intersphinx inventories).
+    nitpick_ignore_regex:
+      - ["py:(class|data|obj|exc)", "(numpy|pandas|pathlib|matplotlib|networkx|scipy|os|typing|collections)([.].*)?"]
+    # Docstring references to names the API reference does not document (yet). Each is
+    # its module's to fix (make the name public, or drop the reference); then delete it here.
+      - ["py:func", "uavstudy[.]data[.]flight[.]simulate_flight"]  # data/swarm.py generate_swarm
+      - ["py:data", "uavstudy[.]data[.]flight[.]FLIGHT_DEFAULTS"]  # data/swarm.py generate_swarm
+      - ["py:mod", "schedule"]                            # icdab/pipeline.py run_icdab
+      - ["py:mod", "plots"]                               # icdab/__init__.py
+      - ["py:data", "RESULT_COLUMNS"]                     # prediction/experiments.py run_grid
+      - ["py:data", "STOP_REASONS"]                       # prediction/levenberg_marquardt.py

@@ -4,7 +4,11 @@ root: book/intro
 parts:
   - caption: Preamble
     chapters:
-      - file: book/how_to_run
+      - file: book/run_it_yourself
+  - caption: What the study finds
+    chapters:
+      # the verdicts come first (issue 10): every claim of the paper beside our number
+      - file: notebooks/05_reproduction_summary
   - caption: Foundations
     chapters:
       - file: notebooks/01_data_generation
@@ -15,7 +19,18 @@ parts:
   - caption: Collision handling
     chapters:
       - file: notebooks/04_icdab_safe_radius
-  - caption: Other
+  - caption: Reference
     chapters:
-      - file: notebooks/05_reproduction_summary
+      - file: book/methods
+      - file: book/glossary
+      - file: book/reproducibility
+      - file: book/api
+        sections:
+          - file: book/api/data
+          - file: book/api/prediction
+          - file: book/api/icdab
+          - file: book/api/paper
+          - file: book/api/reproduction
+          - file: book/api/book
+      - file: book/how_to_cite
       - file: book/references

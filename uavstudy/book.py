@@ -460,7 +460,7 @@ def build_book(root=None, strict: bool = True, *, student: bool = False, pdf: bo
         ``hide_solutions``), into ``_build/student/html``.
     pdf : bool
         A PDF with Jupyter Book's LaTeX builder, into ``_build/latex``; needs
-        a TeX installation (Debian: :data:`TEX_PACKAGES`).
+        a TeX installation (Debian: the packages of ``TEX_PACKAGES``).
 
     Returns
     -------

@@ -17,6 +17,9 @@ What the book needs beyond Jupyter Book 1 and its extensions:
   ``execution-environment`` and ``data-manifest`` render what ``uavstudy
   reproduce`` stored in each notebook's metadata and ``data/MANIFEST.json``;
   ``findings`` renders the headline record that chapter 5 writes.
+* **The API reference.** ``api-module`` documents a module's public names (its
+  ``__all__``) after an autosummary table of them; a docstring's reference to a uavstudy
+  object by its defining module's path resolves to where that object is documented.
 """
 from __future__ import annotations
 
@@ -359,8 +362,130 @@ class Findings(SphinxDirective):
         return [box]
 
 
+# --- the API reference -------------------------------------------------------------------
+
+class ApiModule(SphinxDirective):
+    """A module's reference page body: a summary table of its public names, then each one.
+
+    Usage, inside ``{eval-rst}``: ``.. api-module:: uavstudy.data``. The names are the
+    module's ``__all__``; ``automodule`` documents its classes and functions, and the
+    constants it re-exports (which carry no doc comment there) get an ``autodata`` entry.
+    """
+
+    required_arguments = 1
+    has_content = False
+
+    def run(self):
+        import importlib
+        import inspect
+
+        from sphinx.pycode import ModuleAnalyzer, PycodeError
+
+        name = self.arguments[0]
+        try:
+            module = importlib.import_module(name)
+        except ImportError as exc:
+            logger.warning(f"api-module: cannot import {name}: {exc}",
+                           location=self.get_location())
+            return []
+        public = [n for n in getattr(module, "__all__", []) if not n.startswith("_")]
+        try:
+            commented = {attr for (_, attr) in ModuleAnalyzer.for_module(name).find_attr_docs()}
+        except PycodeError:
+            commented = set()
+        constants = [n for n in public if n not in commented and not (
+            inspect.isclass(getattr(module, n)) or callable(getattr(module, n))
+            or inspect.ismodule(getattr(module, n)))]
+        lines = [f".. currentmodule:: {name}", "", ".. autosummary::", "   :nosignatures:", ""]
+        lines += [f"   {n}" for n in public]
+        lines += ["", ".. container:: api-reference", "",
+                  f"   .. automodule:: {name}", "      :members:", "      :imported-members:",
+                  "      :undoc-members:", "      :show-inheritance:", ""]
+        for n in constants:
+            value = getattr(module, n)
+            shown = repr(value)
+            lines += [f"   .. autodata:: {name}.{n}"]
+            if len(shown) > 80:
+                size = f" of {len(value)}" if hasattr(value, "__len__") else ""
+                lines += ["      :no-value:", f"      :annotation: : {type(value).__name__}{size}"]
+            lines.append("")
+        box = nodes.container(classes=["api-module"])
+        self.state.nested_parse(StringList(lines, source=name), self.content_offset, box)
+        return box.children
+
+
+def _import_path(path: str):
+    """The object a dotted Python path names, or None."""
+    import importlib
+
+    parts = path.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        try:
+            for attr in parts[cut:]:
+                obj = getattr(obj, attr)
+        except AttributeError:
+            return None
+        return obj
+    return None
+
+
+_PLAIN = (int, float, complex, str, bytes, bool, type(None))
+
+
+def resolve_by_identity(app, env, node, contnode):
+    """Resolve a reference to a uavstudy object by what it *is*, not by its spelling.
+
+    The reference pages document the public names where users import them
+    (``uavstudy.prediction.regression_metrics``); a docstring may name the same object
+    where it is defined (``uavstudy.prediction.metrics.regression_metrics``) or by a
+    name relative to its own module (``STOP_REASONS``). Both mean one Python object: the
+    reference goes to the page that documents that object. Anything else stays broken.
+    """
+    if node.get("refdomain") != "py":
+        return None
+    target = node["reftarget"].lstrip(".~")
+    module, cls = node.get("py:module"), node.get("py:class")
+    candidates = [target] if target.startswith("uavstudy.") else []
+    if module and module.startswith("uavstudy"):
+        context = _import_path(f"{module}.{cls}") if cls else None
+        defining = getattr(context, "__module__", None)
+        for base in filter(None, (f"{module}.{cls}" if cls else None, module,
+                                  f"{defining}.{cls}" if defining and cls else None, defining)):
+            candidates.append(f"{base}.{target}")
+    wanted = [obj for obj in map(_import_path, candidates)
+              if obj is not None and not isinstance(obj, _PLAIN)]
+    if not wanted:
+        return None
+    domain = env.get_domain("py")
+    cache = getattr(app, "_uavstudy_objects", None)
+    if cache is None:
+        cache = app._uavstudy_objects = {}
+    for name, entry in domain.objects.items():
+        if not name.startswith("uavstudy.") or entry.aliased:
+            continue
+        if name not in cache:
+            cache[name] = _import_path(name)
+        if any(cache[name] is obj for obj in wanted):
+            from sphinx.util.nodes import make_refnode
+
+            return make_refnode(app.builder, node["refdoc"], entry.docname, entry.node_id,
+                                contnode, name)
+    return None
+
+
+def add_static_files(app, config) -> None:
+    """The book's stylesheet (book/_ext/static/studybook.css)."""
+    config.html_static_path = [*config.html_static_path, str(Path(__file__).parent / "static")]
+
+
 def setup(app):
     app.setup_extension("sphinx_exercise")
+    app.connect("config-inited", add_static_files)
+    app.add_css_file("studybook.css")
     app.add_config_value("uavstudy_fold_solutions", True, "env")
     app.add_node(hidden_solution_marker)
     app.add_directive("solution-start", _solution_start_directive(), override=True)
@@ -372,4 +497,6 @@ def setup(app):
     app.add_directive("execution-environment", ExecutionEnvironment)
     app.add_directive("data-manifest", DataManifest)
     app.add_directive("findings", Findings)
+    app.add_directive("api-module", ApiModule)
+    app.connect("missing-reference", resolve_by_identity)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
