@@ -88,8 +88,8 @@ def _tiny_study(root, body="print('value', x * 2)", book=False):
     nbformat.write(nb, path)
     if book:
         (root / "_toc.yml").write_text(TINY_TOC)
-        (root / "book" / "_ext").mkdir(parents=True)
-        shutil.copy(REPO / "book" / "_ext" / "studybook.py", root / "book" / "_ext")
+        shutil.copytree(REPO / "book" / "_ext", root / "book" / "_ext",
+                        ignore=shutil.ignore_patterns("__pycache__"))
         (root / "book" / "intro.md").write_text(INTRO)
         (root / "book" / "record.md").write_text(RECORD_PAGE)
         import hashlib
@@ -160,10 +160,15 @@ def test_list_params_prints_defaults_and_comments(capsys, monkeypatch):
     from uavstudy.cli import main
 
     monkeypatch.chdir(REPO)
-    assert main(["reproduce", "--list-params", "--only", "04"]) == 0
+    chapter = chapter_notebooks(REPO)[-1]
+    assert main(["reproduce", "--list-params", "--only", chapter.stem[:2]]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0] == "04_icdab_safe_radius"
-    assert any(re.match(r"  safe_distance = 0\.5 +# metres", line) for line in out), out
+    assert out[0] == chapter.stem
+    rows = parameter_table(chapter)
+    assert len(out) == 1 + len(rows)
+    for line, row in zip(out[1:], rows):
+        assert line.startswith(f"  {row['name']} = {row['default']}")
+        assert line.endswith(f"# {row['help']}" if row["help"] else row["default"])
 
 
 # --- runs --------------------------------------------------------------------------------
