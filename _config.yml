@@ -36,6 +36,14 @@ html:
   # A rerun's book names its changed parameters here (book/_ext/studybook.py fills it in).
   announcement: ""
 
+latex:
+  # uavstudy book --pdf: XeLaTeX reads the book's Unicode (Debian packages: uavstudy.book.TEX_PACKAGES)
+  latex_engine: xelatex
+  # Sphinx's own LaTeX classes: sphinx-jupyterbook-latex's needs bbm (texlive-fonts-extra, 1.4 GB)
+  use_jupyterbook_latex: false
+  latex_documents:
+    targetname: uavstudy.tex
+
 launch_buttons:
   notebook_interface: jupyterlab
   binderhub_url: ""
@@ -58,6 +66,8 @@ sphinx:
   config:
     bibtex_reference_style: author_year
     html_show_copyright: false
+    # the PDF's index with makeindex (TeX Live's), not xindy (one more Debian package)
+    latex_use_xindy: false
     # light unless the reader switches (an empty mode is a console error in the theme)
     html_context:
       default_mode: light
@@ -85,4 +95,3 @@ sphinx:
       - ["py:mod", "schedule"]                            # icdab/pipeline.py run_icdab
       - ["py:mod", "plots"]                               # icdab/__init__.py
       - ["py:data", "RESULT_COLUMNS"]                     # prediction/experiments.py run_grid
-      - ["py:data", "STOP_REASONS"]                       # prediction/levenberg_marquardt.py

@@ -327,6 +327,7 @@ def test_solutions_are_folded_for_teachers_and_absent_for_students(tiny_book):
     for gone in ("SOLUTION_OUTPUT", "THE_SOLUTION_TEXT", "answer = 2", 'class="solution'):
         assert gone not in student
     assert "What is twice 21?" in student and "AFTER_THE_SOLUTION" in student
+    assert "Student edition" in student and "Student edition" not in teacher
 
 
 @pytest.mark.slow
@@ -366,3 +367,51 @@ def test_a_rerun_book_carries_its_banner_on_every_page(tiny_book):
     record = _page(tiny_book["teacher"], "notebooks/01_tiny.html")
     assert "A rerun" not in record
     assert "value 42" in _page(tiny_book["rerun"], "notebooks/01_tiny.html")
+
+
+def test_pdf_without_tex_says_so_in_one_line(monkeypatch, capsys):
+    import uavstudy.book as book
+    from uavstudy.cli import main
+
+    monkeypatch.setattr(book.shutil, "which", lambda tool: None)
+    monkeypatch.chdir(REPO)
+    assert main(["book", "--pdf"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert "--pdf needs a TeX installation (latexmk, xelatex not found)" in err[0]
+    assert "apt-get install latexmk texlive-xetex" in err[0]
+
+
+@pytest.mark.slow
+def test_a_solution_is_folded_until_the_reader_opens_it(tiny_book):
+    """In a real browser: the solution's code and output are hidden until its title is clicked."""
+    import functools
+    import threading
+    from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+
+    exe = shutil.which("chromium")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    if exe is None:
+        pytest.skip("no chromium on this machine: the folding is checked in the HTML only")
+
+    class Quiet(SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    server = ThreadingHTTPServer(("127.0.0.1", 0),
+                                 functools.partial(Quiet, directory=str(tiny_book["teacher"])))
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        with sync_api.sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=exe, args=["--no-sandbox",
+                                         "--disable-gpu", "--disable-background-networking"])
+            page = browser.new_page()
+            page.goto(f"http://127.0.0.1:{server.server_port}/notebooks/01_tiny.html")
+            output = page.get_by_text("SOLUTION_OUTPUT 42")
+            assert not output.is_visible()
+            page.locator("div.solution .admonition-title").click()
+            output.wait_for(state="visible", timeout=5000)
+            browser.close()
+    finally:
+        server.shutdown()
+        server.server_close()

@@ -48,7 +48,7 @@ BOOK_FILES = ("_config.yml", "_toc.yml", "book")
 FINDINGS_VERDICTS = ("reproduced", "not reproduced", "not determinable")
 #: Debian's packages for ``uavstudy book --pdf`` (xelatex, Sphinx's LaTeX, its fonts).
 TEX_PACKAGES = ("latexmk", "texlive-xetex", "texlive-latex-recommended", "texlive-latex-extra",
-                "texlive-fonts-recommended", "fonts-freefont-otf", "tex-gyre")
+                "texlive-fonts-recommended", "fonts-freefont-otf")
 
 
 def project_root(start=None) -> Path:

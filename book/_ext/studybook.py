@@ -143,13 +143,21 @@ def rerun_banner(rerun: dict) -> str:
             + ". Every other chapter shows the record.")
 
 
+STUDENT_BANNER = "Student edition: the exercises' solutions are left out."
+
+
 def add_rerun_banner(app, config) -> None:
-    """In a rerun folder, announce the rerun on every page (sphinx-book-theme)."""
+    """Announce on every page a rerun (its changed parameters) or the student edition."""
+    parts = []
     rerun = read_rerun(app.srcdir)
-    if rerun is None:
+    if rerun is not None:
+        parts.append(rerun_banner(rerun))
+    if config.hide_solutions:
+        parts.append(STUDENT_BANNER)
+    if not parts:
         return
     options = dict(config.html_theme_options or {})
-    options["announcement"] = rerun_banner(rerun)
+    options["announcement"] = " ".join(parts)
     config.html_theme_options = options
 
 
