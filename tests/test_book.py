@@ -248,7 +248,8 @@ def test_unknown_parameter_is_refused_before_anything_runs(tmp_path):
 def test_failed_notebook_keeps_the_stored_one(tmp_path):
     path = _tiny_study(tmp_path, body="raise ValueError('broken on purpose')")
     before = path.read_bytes()
-    with pytest.raises(InputError, match="01_tiny.ipynb failed in cell .*ValueError: broken on purpose"):
+    with pytest.raises(InputError,
+                       match="01_tiny.ipynb failed in cell .*ValueError: broken on purpose"):
         reproduce(root=tmp_path, log=_quiet)
     assert path.read_bytes() == before
     assert sorted(p.name for p in (tmp_path / "notebooks").iterdir()) == ["01_tiny.ipynb"]

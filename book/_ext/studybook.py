@@ -253,16 +253,21 @@ class ExecutionTimes(_RecordDirective):
                 "not a git checkout" if not commit else
                 commit[:12] + ("" if record.get("worktree_clean", True) else " + local changes"))
             changed = pm.get("parameters") or {}
-            params = ", ".join(f"{k} = {_value(v)}" for k, v in sorted(changed.items())) or "defaults"
+            params = ", ".join(f"{k} = {_value(v)}" for k, v in sorted(changed.items()))
             data = record.get("data_sha256")
             if data is None:
                 data_text = "not recorded"
             else:
-                same = all(wanted.get(name) == sha for name, sha in data.items() if name in wanted)
-                data_text = "as in the manifest" if same and wanted else "differs from the manifest"
+                checked = [name for name in data if name in wanted]
+                if not checked:
+                    data_text = "no file of the manifest"
+                elif all(wanted[name] == data[name] for name in checked):
+                    data_text = "as in the manifest"
+                else:
+                    data_text = "differs from the manifest"
             rows.append([_doc_link(docname), start or "unknown",
                          f"{duration:.1f}" if duration is not None else "unknown",
-                         commit_text, params, data_text])
+                         commit_text, params or "defaults", data_text])
         rows.append([nodes.strong(text="all chapters"), "", f"{total:.1f}", "", "", ""])
         return [_table(["chapter", "started (UTC)", "time (s)", "commit", "parameters",
                         "data it read"], rows)]
@@ -288,9 +293,11 @@ class ExecutionEnvironment(_RecordDirective):
             text = ("These chapters were executed before the record kept its environment, so "
                     "it is not stated here: " + ", ".join(missing) + ". Their notebooks name "
                     "only the kernel's Python: " + (", ".join(sorted(pythons)) or "unknown")
-                    + ". Running `uavstudy reproduce` records the rest.")
+                    + ". Running ")
             note = nodes.note()
-            note += nodes.paragraph(text=text)
+            command = nodes.literal(text="uavstudy reproduce")
+            note += nodes.paragraph("", "", nodes.Text(text), command,
+                                    nodes.Text(" records the rest."))
             out.append(note)
         for key, docnames in groups.items():
             env = json.loads(key)

@@ -24,9 +24,11 @@ def register(sub) -> None:
     p.add_argument("--only", action="append", default=[], metavar="CHAPTER",
                    help="run only this chapter: its file name, stem or a unique prefix "
                         "such as 04 (repeatable)")
-    p.add_argument("--no-build", action="store_true", help="run the notebooks but do not build the book")
+    p.add_argument("--no-build", action="store_true",
+                   help="run the notebooks but do not build the book")
     p.add_argument("--list-params", action="store_true",
-                   help="print each chapter's parameters with their defaults and comments, and exit")
+                   help="print each chapter's parameters with their defaults and comments; "
+                        "run nothing")
     p.set_defaults(func=_reproduce)
 
     b = sub.add_parser("book", help="build the HTML book from the stored notebooks",
