@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +25,7 @@ import numpy as np
 from .._checks import InputError, choice, existing_file, finite_array
 from .._io import atomic_path
 
-__all__ = ["TrajectorySet", "load_trajectories", "FORMATS"]
+__all__ = ["TrajectorySet", "load_trajectories", "trajectory_shape", "FORMATS"]
 
 FORMATS = ("npz", "csv", "mat")
 _CSV_TAG = "# uavstudy-metadata: "
@@ -60,7 +61,7 @@ class TrajectorySet:
     time_points: np.ndarray
     metadata: dict = field(default_factory=dict)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         pos = finite_array(self.positions, "positions", shape=(None, None, 3))
         n_uavs, n_samples, _ = pos.shape
         times = finite_array(self.times, "times", shape=(n_samples,))
@@ -70,8 +71,10 @@ class TrajectorySet:
         tp = finite_array(self.time_points, "time_points", shape=(wp.shape[1],))
         if not isinstance(self.metadata, dict):
             raise InputError(f"metadata must be a dict, got {type(self.metadata).__name__}")
-        for name, arr in (("positions", pos), ("times", times), ("waypoints", wp), ("time_points", tp)):
-            arr = np.ascontiguousarray(arr)
+        arrays = (("positions", pos), ("times", times), ("waypoints", wp), ("time_points", tp))
+        for name, arr in arrays:
+            # a writeable array may be the caller's: copy it rather than freeze theirs
+            arr = np.array(arr, order="C") if arr.flags.writeable else np.ascontiguousarray(arr)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "metadata", json.loads(json.dumps(self.metadata)))
@@ -95,7 +98,7 @@ class TrajectorySet:
         """That axis's [start, intermediate, destination], shape (n_uavs, n_waypoints)."""
         return self.waypoints[:, :, "xyz".index(choice(name, "axis", ("x", "y", "z")))]
 
-    def with_positions(self, positions, **metadata) -> "TrajectorySet":
+    def with_positions(self, positions: np.ndarray, **metadata: object) -> "TrajectorySet":
         """A copy with new positions (same times and waypoints) and extra metadata."""
         return TrajectorySet(positions, self.times, self.waypoints, self.time_points,
                              {**self.metadata, **metadata})
@@ -114,7 +117,7 @@ class TrajectorySet:
         return f"TrajectorySet(n_uavs={self.n_uavs}, n_samples={self.n_samples}, generator={gen!r})"
 
     # --- writing --------------------------------------------------------------------
-    def save(self, path, format: str | None = None) -> Path:
+    def save(self, path: str | os.PathLike, format: str | None = None) -> Path:
         """Write the set to ``path`` atomically; the format follows the suffix unless given.
 
         Parameters
@@ -173,7 +176,7 @@ class TrajectorySet:
 
 
 # --- reading ------------------------------------------------------------------------
-def load_trajectories(path) -> TrajectorySet:
+def load_trajectories(path: str | os.PathLike) -> TrajectorySet:
     """Read a trajectory set from ``.npz``, ``.csv`` or the authors' ``.mat`` layout.
 
     Parameters
@@ -192,7 +195,8 @@ def load_trajectories(path) -> TrajectorySet:
     path = existing_file(path, "data file")
     fmt = path.suffix.lstrip(".").lower()
     if fmt not in FORMATS:
-        raise InputError(f"cannot read {str(path)!r}: unknown format {fmt!r}; valid: .npz, .csv, .mat")
+        raise InputError(f"cannot read {str(path)!r}: unknown format {fmt!r}; "
+                         f"valid: .npz, .csv, .mat")
     reader = {"npz": _read_npz, "csv": _read_csv, "mat": _read_mat}[fmt]
     try:
         return reader(path)
@@ -201,7 +205,36 @@ def load_trajectories(path) -> TrajectorySet:
     except (OSError, ValueError, KeyError, TypeError, IndexError, zipfile.BadZipFile,
             NotImplementedError, EOFError) as exc:
         detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"cannot read {str(path)!r}: corrupt or not a {fmt} trajectory file ({detail})") from None
+        raise InputError(f"cannot read {str(path)!r}: corrupt or not a {fmt} trajectory file "
+                         f"({detail})") from None
+
+
+def trajectory_shape(path: str | os.PathLike) -> tuple[int, int] | None:
+    """``(n_uavs, n_samples)`` of a trajectory file from its header, without reading the paths.
+
+    For ``.npz`` (the array header) and ``.mat`` (``scipy.io.whosmat``); None
+    for ``.csv`` or a file whose header cannot be read (then loading it says why).
+    """
+    p = Path(path)
+    fmt = p.suffix.lstrip(".").lower()
+    try:
+        if fmt == "npz":
+            with zipfile.ZipFile(p) as zf, zf.open("positions.npy") as fh:
+                version = np.lib.format.read_magic(fh)
+                read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                        else np.lib.format.read_array_header_2_0)
+                shape, _, _ = read(fh)
+            return (int(shape[0]), int(shape[1])) if len(shape) == 3 else None
+        if fmt == "mat":
+            from scipy.io import whosmat
+
+            shapes = {name: shape for name, shape, _ in whosmat(p)}
+            if "X" in shapes and len(shapes["X"]) == 2:
+                samples, uavs = shapes["X"]
+                return int(uavs), int(samples)
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, NotImplementedError, EOFError):
+        return None
+    return None
 
 
 def _read_npz(path: Path) -> TrajectorySet:
@@ -256,10 +289,15 @@ def _read_mat(path: Path) -> TrajectorySet:
         raise InputError(f"not the authors' MATLAB layout (missing {', '.join(missing)})")
     X, Y, Z = (np.asarray(m[k], dtype=float) for k in ("X", "Y", "Z"))
     if not (X.ndim == 2 and X.shape == Y.shape == Z.shape):
-        raise InputError(f"X, Y and Z must be equal 2-D (samples x UAVs), got {X.shape}, {Y.shape}, {Z.shape}")
+        raise InputError(f"X, Y and Z must be equal 2-D (samples x UAVs), "
+                         f"got {X.shape}, {Y.shape}, {Z.shape}")
     positions = np.stack([X.T, Y.T, Z.T], axis=-1)
-    waypoints = np.stack([np.asarray(m[k], dtype=float) for k in ("X_input", "Y_input", "Z_input")], axis=-1)
-    times = np.asarray(m["tsamples"], dtype=float).ravel() if "tsamples" in m else np.arange(X.shape[0], dtype=float)
+    waypoints = np.stack([np.asarray(m[k], dtype=float) for k in ("X_input", "Y_input", "Z_input")],
+                         axis=-1)
+    if "tsamples" in m:
+        times = np.asarray(m["tsamples"], dtype=float).ravel()
+    else:
+        times = np.arange(X.shape[0], dtype=float)
     if "tpts" in m:
         time_points = np.asarray(m["tpts"], dtype=float).ravel()
     else:
