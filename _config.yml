@@ -87,11 +87,13 @@ sphinx:
     numpydoc_xref_param_type: false
     # Other projects' types cannot be linked offline (no intersphinx inventories).
     nitpick_ignore_regex:
-      - ["py:(class|data|obj|exc)", "(numpy|pandas|pathlib|matplotlib|networkx|scipy|os|typing|collections)([.].*)?"]
+      - ["py:(class|data|obj|exc)", "(numpy|np|pandas|pd|pathlib|matplotlib|networkx|scipy|os|abc|typing|collections)([.].*)?"]
+      - ["py:(class|data|obj)", "ArrayLike|NDArray"]
+    # Private helpers (a leading underscore) are not part of the reference.
+      - ["py:(class|data|obj|func)", "uavstudy([.][a-z]+)*[.]_.*"]
     # Docstring references to names the API reference does not document (yet). Each is
     # its module's to fix (make the name public, or drop the reference); then delete it here.
       - ["py:func", "uavstudy[.]data[.]flight[.]simulate_flight"]  # data/swarm.py generate_swarm
       - ["py:data", "uavstudy[.]data[.]flight[.]FLIGHT_DEFAULTS"]  # data/swarm.py generate_swarm
-      - ["py:mod", "schedule"]                            # icdab/pipeline.py run_icdab
-      - ["py:mod", "plots"]                               # icdab/__init__.py
       - ["py:data", "RESULT_COLUMNS"]                     # prediction/experiments.py run_grid
+      - ["py:data", "SWEEP_COLUMNS"]                      # icdab/pipeline.py sweep_safe_distance

@@ -32,5 +32,6 @@ parts:
           - file: book/api/paper
           - file: book/api/reproduction
           - file: book/api/book
+          - file: book/json_records
       - file: book/how_to_cite
       - file: book/references

@@ -385,6 +385,8 @@ class ApiModule(SphinxDirective):
     Usage, inside ``{eval-rst}``: ``.. api-module:: uavstudy.data``. The names are the
     module's ``__all__``; ``automodule`` documents its classes and functions, and the
     constants it re-exports (which carry no doc comment there) get an ``autodata`` entry.
+    A package's public modules follow, each with the first line of its docstring (and a
+    ``py:module`` target, so that ``:mod:`` references to them resolve).
     """
 
     required_arguments = 1
@@ -409,8 +411,14 @@ class ApiModule(SphinxDirective):
         except PycodeError:
             commented = set()
         constants = [n for n in public if n not in commented and not (
-            inspect.isclass(getattr(module, n)) or callable(getattr(module, n))
+            inspect.isclass(getattr(module, n)) or inspect.isroutine(getattr(module, n))
             or inspect.ismodule(getattr(module, n)))]
+        submodules = []
+        if hasattr(module, "__path__"):
+            import pkgutil
+
+            submodules = [f"{name}.{info.name}" for info in pkgutil.iter_modules(module.__path__)
+                          if not info.name.startswith("_")]
         lines = [f".. currentmodule:: {name}", "", ".. autosummary::", "   :nosignatures:", ""]
         lines += [f"   {n}" for n in public]
         lines += ["", ".. container:: api-reference", "",
@@ -426,7 +434,33 @@ class ApiModule(SphinxDirective):
             lines.append("")
         box = nodes.container(classes=["api-module"])
         self.state.nested_parse(StringList(lines, source=name), self.content_offset, box)
+        if submodules:
+            box += self.module_list(submodules)
         return box.children
+
+    def module_list(self, submodules):
+        """The package's modules, each a ``py:module`` target with its docstring's first line."""
+        import importlib
+
+        out = [nodes.rubric(text="Its modules")]
+        items = nodes.bullet_list()
+        for sub in submodules:
+            target = nodes.container()
+            self.state.nested_parse(StringList([f".. py:module:: {sub}"], source=sub),
+                                    self.content_offset, target)
+            try:
+                doc = (importlib.import_module(sub).__doc__ or "").strip().splitlines()
+            except ImportError:
+                doc = []
+            item = nodes.list_item()
+            para = nodes.paragraph("", "", nodes.literal(text=sub))
+            if doc:
+                para += nodes.Text(": " + doc[0])
+            item += target.children
+            item += para
+            items += item
+        out.append(items)
+        return out
 
 
 def _import_path(path: str):
@@ -473,9 +507,9 @@ def resolve_by_identity(app, env, node, contnode):
             candidates.append(f"{base}.{target}")
     wanted = [obj for obj in map(_import_path, candidates)
               if obj is not None and not isinstance(obj, _PLAIN)]
-    if not wanted:
-        return None
     domain = env.get_domain("py")
+    if not wanted:
+        return _unique_by_name(app, domain, node, contnode, target)
     cache = getattr(app, "_uavstudy_objects", None)
     if cache is None:
         cache = app._uavstudy_objects = {}
@@ -489,7 +523,23 @@ def resolve_by_identity(app, env, node, contnode):
 
             return make_refnode(app.builder, node["refdoc"], entry.docname, entry.node_id,
                                 contnode, name)
-    return None
+    return _unique_by_name(app, domain, node, contnode, target)
+
+
+def _unique_by_name(app, domain, node, contnode, target):
+    """A short name (``Trajectories``, ``InputError``) that exactly one documented uavstudy
+    object ends with."""
+    if "." in target:
+        return None
+    found = [(name, entry) for name, entry in domain.objects.items()
+             if name.startswith("uavstudy") and name.rsplit(".", 1)[-1] == target
+             and not entry.aliased]
+    if len({id(_import_path(name)) for name, _ in found}) != 1:
+        return None
+    from sphinx.util.nodes import make_refnode
+
+    name, entry = found[0]
+    return make_refnode(app.builder, node["refdoc"], entry.docname, entry.node_id, contnode, name)
 
 
 def add_static_files(app, config) -> None:
