@@ -20,6 +20,16 @@ What the book needs beyond Jupyter Book 1 and its extensions:
 * **The API reference.** ``api-module`` documents a module's public names (its
   ``__all__``) after an autosummary table of them; a docstring's reference to a uavstudy
   object by its defining module's path resolves to where that object is documented.
+
+For chapter authors, in a notebook's Markdown cells:
+
+* an exercise: ``{exercise} Title`` with ``:label: ex-name`` and its text;
+* its solution, written out: ``{solution} ex-name`` with the text;
+* a solution that runs: a Markdown cell ``{solution-start} ex-name``, then
+  ordinary code cells (executed by papermill, checked by nbval), then a
+  Markdown cell ``{solution-end}``;
+* the findings box (the introduction): ``{findings} ../data/results/findings.json``,
+  a record written by :func:`uavstudy.book.write_findings`.
 """
 from __future__ import annotations
 
