@@ -19,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the data commands to the ``uavstudy`` parser."""
     p = sub.add_parser(
         "generate", help="generate a swarm dataset",
-        description="Generate the swarm's trajectories (SPEC section 1) and write them "
+        description="Generate the swarm's trajectories (paper section 4; the book's Methods and decisions page) and write them "
                     "atomically. minjerk is the exact equivalent of the authors' MATLAB "
                     "minjerkpolytraj pipeline; flight is the closed-loop multirotor simulation. "
                     "An existing file is replaced only with --force.")

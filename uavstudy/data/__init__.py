@@ -1,4 +1,4 @@
-"""Chapter 1: the swarm's trajectories (SPEC section 1)."""
+"""Chapter 1: the swarm's trajectories (paper section 4; Methods and decisions: :ref:`methods-data`)."""
 from .convert import AssumptionWarning
 from .convert import Trajectories
 from .convert import as_positions

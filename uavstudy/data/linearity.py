@@ -1,4 +1,4 @@
-"""How linear the trajectories are in their waypoints (SPEC section 2).
+"""How linear the trajectories are in their waypoints (Methods and decisions: :ref:`methods-prediction-baselines`).
 
 With fixed waypoint times a ``minjerk`` trajectory is a polynomial whose
 coefficients are linear in the waypoints, so every sampled position is an

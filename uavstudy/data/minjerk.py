@@ -12,7 +12,7 @@ result is sampled at ``linspace(timePoints[0], timePoints[-1], numSamples)``.
 Because the times are fixed, every sample is a fixed linear combination of
 the waypoints: :func:`minimum_jerk_basis` returns that matrix, and
 :func:`minimum_jerk_trajectory` applies it. This is the data pipeline of the
-authors' code (paper, section 4; SPEC section 1).
+authors' code (paper, section 4; :ref:`methods-data-minjerk`).
 """
 from __future__ import annotations
 
@@ -157,7 +157,7 @@ def minimum_jerk_trajectory(waypoints: ArrayLike, time_points: ArrayLike, n_samp
     """MATLAB ``minjerkpolytraj(waypoints.T, time_points, n_samples)`` with default options.
 
     Implements the trajectory generator of the paper's dataset (section 4;
-    SPEC section 1).
+    :ref:`methods-data-minjerk`).
 
     Parameters
     ----------

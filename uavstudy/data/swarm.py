@@ -1,4 +1,4 @@
-"""Sampling the swarm's waypoints and generating its trajectories (SPEC section 1).
+"""Sampling the swarm's waypoints and generating its trajectories (paper section 4; :ref:`methods-data-dataset`).
 
 The authors' ``main.m`` / ``Input_generation.m``: start x, y ~ U[10, 50],
 start z = 0; destination x, y ~ U[200, 300], destination z = 0; the
@@ -125,7 +125,7 @@ def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0
                    **flight_parameters: Any) -> TrajectorySet:
     """Generate the study's swarm dataset.
 
-    Implements the dataset of the paper, section 4 (SPEC section 1). The same
+    Implements the dataset of the paper, section 4 (paper section 4; :ref:`methods-data-dataset`). The same
     ``seed`` gives the same waypoints for both generators and the same bytes.
 
     Parameters

@@ -1,4 +1,4 @@
-"""The trajectory-set type and its readers and writers (SPEC section 1).
+"""The trajectory-set type and its readers and writers (:ref:`methods-data-files`).
 
 Formats:
 
