@@ -10,14 +10,17 @@ from uavstudy.data import generate_swarm
 from uavstudy.prediction import Activation, fitnet, prediction_problem, train_lm
 
 
-def test_without_scikit_learn_the_package_imports_and_the_estimator_says_what_to_install():
+def test_without_scikit_learn_the_package_imports_and_fit_says_what_to_install():
     code = ("import sys; sys.modules['sklearn'] = None\n"
             "import uavstudy.prediction as p\n"
-            "assert 'FitnetRegressor' in dir(p) and 'FitnetRegressor' not in p.__all__\n"
-            "try:\n    p.FitnetRegressor\nexcept ImportError as e:\n    print(e)\n")
+            "from uavstudy.prediction import *\n"
+            "model = p.FitnetRegressor(hidden=3)\n"
+            "assert model.get_params()['hidden'] == 3\n"
+            "try:\n    model.fit([[0.0], [1.0]], [0.0, 1.0])\nexcept ImportError as e:\n"
+            "    print(e)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == ("FitnetRegressor needs scikit-learn: pip install "
+    assert out.stdout.strip() == ("FitnetRegressor.fit needs scikit-learn: pip install "
                                   "'uavstudy[sklearn]'")
 
 
@@ -30,6 +33,14 @@ from sklearn.preprocessing import StandardScaler  # noqa: E402
 from sklearn.utils.estimator_checks import check_estimator  # noqa: E402
 
 from uavstudy.prediction import FitnetRegressor  # noqa: E402
+
+
+def test_the_repr_shows_what_differs_from_the_defaults():
+    assert repr(FitnetRegressor()) == "FitnetRegressor()"
+    assert repr(FitnetRegressor(hidden=4, activation="swish")) == (
+        "FitnetRegressor(hidden=4, activation='swish')")
+    with pytest.raises(ValueError, match="invalid parameter 'depth'.*valid: hidden"):
+        FitnetRegressor().set_params(depth=3)
 
 
 @pytest.fixture(scope="module")
@@ -109,12 +120,24 @@ def test_bad_input_is_a_value_error_in_one_line(problem):
         assert "\n" not in str(err.value).strip()
 
 
+@pytest.mark.filterwarnings("ignore:Estimator FitnetRegressor does not inherit")
 def test_sklearn_estimator_checks_pass():
     # Every check of sklearn.utils.estimator_checks that applies (the Array API one is skipped
-    # unless SCIPY_ARRAY_API is set).
+    # unless SCIPY_ARRAY_API is set). The estimator follows the conventions without
+    # inheriting BaseEstimator (so that it imports without scikit-learn), which the checks
+    # note in a warning.
     results = check_estimator(FitnetRegressor(hidden=3, epochs=30, rng=0), on_fail=None,
                               on_skip=None)
     failed = [(r["check_name"], str(r["exception"])[:200]) for r in results
               if r["status"] == "failed"]
     assert not failed
-    assert sum(r["status"] == "passed" for r in results) >= 45
+    assert sum(r["status"] == "passed" for r in results) >= 50
+
+
+def test_a_grid_search_tunes_it(problem):
+    from sklearn.model_selection import GridSearchCV
+
+    x, t = problem
+    search = GridSearchCV(FitnetRegressor(epochs=20, rng=0), {"hidden": [1, 3]}, cv=3)
+    search.fit(x, t[:, 100])
+    assert search.best_params_["hidden"] in (1, 3) and search.best_score_ > 0.99

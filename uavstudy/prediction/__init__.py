@@ -15,12 +15,14 @@ The modules, one concept each:
 * :mod:`~uavstudy.prediction.shape`: shape measures of an activation;
 * :mod:`~uavstudy.prediction.ablation_experiments`: chapter 3's comparisons;
 * :mod:`~uavstudy.prediction.plots`: the figures;
-* :mod:`~uavstudy.prediction.estimator`: ``FitnetRegressor``, the network as
-  a scikit-learn estimator, also ``uavstudy.prediction.FitnetRegressor``
-  (loaded on first use, so not in ``__all__``; needs the ``sklearn`` extra).
+* :mod:`~uavstudy.prediction.estimator`: :class:`FitnetRegressor`, the network
+  as a scikit-learn estimator (its methods need the ``sklearn`` extra).
 """
-from typing import Any
-
+from .ablation_experiments import ABLATION_PARTS
+from .ablation_experiments import CODED_VARIANTS
+from .ablation_experiments import ablation_parts
+from .ablation_experiments import hyperparameter_sweeps
+from .ablation_experiments import noise_free_flight
 from .activations import ACTIVATIONS
 from .activations import ADAPTOSWELLIGAUSS_VARIANTS
 from .activations import PAPER_ACTIVATIONS
@@ -29,6 +31,7 @@ from .activations import activation_from_config
 from .activations import activation_names
 from .activations import get_activation
 from .activations import register_activation
+from .estimator import FitnetRegressor
 from .experiments import CLEAN_TEST
 from .experiments import NOISE_COLUMNS
 from .experiments import RESULT_COLUMNS
@@ -51,6 +54,7 @@ from .metrics import regression_metrics
 from .network import INPUT_MODES
 from .network import MapMinMax
 from .network import Network
+from .network import as_prediction_set
 from .network import dividerand
 from .network import fitnet
 from .network import hidden_net_inputs
@@ -68,10 +72,13 @@ from .summaries import ranking
 from .summaries import summary_table
 
 __all__ = [
+    "ABLATION_PARTS",
     "ACTIVATIONS",
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "Activation",
     "CLEAN_TEST",
+    "CODED_VARIANTS",
+    "FitnetRegressor",
     "INPUT_MODES",
     "METRICS",
     "MapMinMax",
@@ -83,9 +90,11 @@ __all__ = [
     "TRAINLM_DEFAULTS",
     "TrainedRun",
     "TrainingRecord",
+    "ablation_parts",
     "activation_from_config",
     "activation_names",
     "aggregate_over_seeds",
+    "as_prediction_set",
     "batch_dependence",
     "branch_jump",
     "dense_lm_step",
@@ -95,10 +104,12 @@ __all__ = [
     "format_summary",
     "get_activation",
     "hidden_net_inputs",
+    "hyperparameter_sweeps",
     "jacobian",
     "linear_baseline",
     "lm_step",
     "nguyen_widrow",
+    "noise_free_flight",
     "noise_table",
     "prediction_cell",
     "prediction_problem",
@@ -114,22 +125,3 @@ __all__ = [
     "train_lm",
     "training_memory",
 ]
-
-
-def __dir__() -> list:
-    return sorted([*globals(), "FitnetRegressor"])
-
-
-def __getattr__(name: str) -> Any:
-    # scikit-learn is optional and slow to import: FitnetRegressor loads it on first use.
-    if name == "FitnetRegressor":
-        try:
-            from .estimator import FitnetRegressor
-        except ImportError as exc:
-            if "sklearn" not in str(exc):
-                raise
-            raise ImportError("FitnetRegressor needs scikit-learn: pip install "
-                              "'uavstudy[sklearn]'") from None
-        globals()[name] = FitnetRegressor
-        return FitnetRegressor
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -2,27 +2,29 @@
 
 SPEC section 2: MATLAB ``fitnet`` with one hidden layer, trained by
 ``trainlm``'s Levenberg-Marquardt (:func:`uavstudy.prediction.fitnet`,
-:func:`uavstudy.prediction.train_lm`), behind scikit-learn's conventions:
-hyperparameters in ``__init__``, ``fit(X, y)`` returning the estimator,
-``predict(X)``, ``get_params`` / ``set_params``, ``score`` (R^2). It works
-in ``sklearn.model_selection.cross_val_score``, ``GridSearchCV`` and a
-``Pipeline``.
+:func:`uavstudy.prediction.train_lm`), behind scikit-learn's estimator
+conventions: hyperparameters in ``__init__``, ``fit(X, y)`` returning the
+estimator, ``predict(X)``, ``get_params`` / ``set_params`` and ``score``
+(R^2). It works in ``sklearn.model_selection.cross_val_score``,
+``GridSearchCV`` and a ``Pipeline``, and passes ``check_estimator``.
 
 ``fit`` holds out a random ``validation_fraction`` of the samples for
 ``trainlm``'s validation stop (MATLAB's ``dividerand`` does the same with its
 validation ratio) and keeps the weights of the best validation epoch; there
 is no test set inside the estimator, since scikit-learn's tools keep their
-own. This module imports scikit-learn (the optional extra ``sklearn``:
-``pip install 'uavstudy[sklearn]'``); ``uavstudy.prediction`` loads it only
-when ``FitnetRegressor`` is first used.
+own.
+
+The class follows the conventions without inheriting scikit-learn's base
+classes, so that it imports without scikit-learn; ``fit``, ``predict``,
+``score`` and the estimator tags import it (the optional extra ``sklearn``:
+``pip install 'uavstudy[sklearn]'``).
 """
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import numpy as np
-from sklearn.base import BaseEstimator, RegressorMixin
-from sklearn.utils.validation import check_is_fitted, validate_data
 
 from .._checks import as_rng, choice, finite_array, positive_int, real
 from .activations import ActivationLike
@@ -32,7 +34,16 @@ from .network import fitnet
 __all__ = ["FitnetRegressor"]
 
 
-class FitnetRegressor(RegressorMixin, BaseEstimator):
+def _sklearn(what: str) -> Any:
+    try:
+        import sklearn.utils.validation as validation
+    except ImportError:
+        raise ImportError(f"FitnetRegressor.{what} needs scikit-learn: pip install "
+                          "'uavstudy[sklearn]'") from None
+    return validation
+
+
+class FitnetRegressor:
     """A one-hidden-layer ``fitnet`` trained by ``trainlm``, as a scikit-learn regressor.
 
     Parameters
@@ -69,7 +80,11 @@ class FitnetRegressor(RegressorMixin, BaseEstimator):
     >>> model = FitnetRegressor(hidden=3, epochs=50, rng=0).fit(X, y)
     >>> model.predict(X[:2]).shape, model.score(X, y) > 0.99
     ((2,), True)
+    >>> model
+    FitnetRegressor(hidden=3, epochs=50, rng=0)
     """
+
+    _estimator_type = "regressor"
 
     def __init__(self, hidden: int = 15, activation: ActivationLike = "tanh", epochs: int = 1000,
                  rng: Any = None, validation_fraction: float = 0.15, max_fail: int = 6,
@@ -83,10 +98,45 @@ class FitnetRegressor(RegressorMixin, BaseEstimator):
         self.min_grad = min_grad
         self.fit_scaling = fit_scaling
 
+    # --- scikit-learn's estimator protocol ---------------------------------------------------
+    @classmethod
+    def _param_names(cls) -> list:
+        return [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
+
+    def get_params(self, deep: bool = True) -> dict:
+        """The hyperparameters, by name (scikit-learn's ``get_params``)."""
+        return {name: getattr(self, name) for name in self._param_names()}
+
+    def set_params(self, **params: Any) -> "FitnetRegressor":
+        """Set hyperparameters by name (scikit-learn's ``set_params``); returns the estimator."""
+        valid = self._param_names()
+        for name, value in params.items():
+            if name not in valid:
+                raise ValueError(f"invalid parameter {name!r} for FitnetRegressor; valid: "
+                                 f"{', '.join(valid)}")
+            setattr(self, name, value)
+        return self
+
+    def __sklearn_tags__(self) -> Any:
+        from sklearn.utils import InputTags, RegressorTags, Tags, TargetTags
+
+        return Tags(estimator_type="regressor",
+                    target_tags=TargetTags(required=True, multi_output=True, single_output=True),
+                    regressor_tags=RegressorTags(), input_tags=InputTags())
+
+    def __repr__(self) -> str:
+        defaults = {p.name: p.default for p in
+                    inspect.signature(type(self).__init__).parameters.values() if p.name != "self"}
+        changed = [f"{k}={v!r}" for k, v in self.get_params().items()
+                   if not (v is defaults[k] or (type(v) is type(defaults[k]) and v == defaults[k]))]
+        return f"{type(self).__name__}({', '.join(changed)})"
+
+    # --- training and prediction -----------------------------------------------------------------
     def fit(self, X: Any, y: Any) -> "FitnetRegressor":
         """Train on ``X`` (samples x features) and ``y`` (samples, or samples x outputs)."""
-        X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64,
-                             ensure_all_finite=False)
+        validation = _sklearn("fit")
+        X, y = validation.validate_data(self, X, y, multi_output=True, y_numeric=True,
+                                        dtype=np.float64, ensure_all_finite=False)
         X, y = finite_array(X, "X", ndim=2), finite_array(y, "y")  # a NaN: one line
         hidden = positive_int(self.hidden, "hidden")
         epochs = positive_int(self.epochs, "epochs")
@@ -113,14 +163,16 @@ class FitnetRegressor(RegressorMixin, BaseEstimator):
 
     def predict(self, X: Any) -> np.ndarray:
         """Predictions for ``X``: shape (samples,) if ``y`` was 1-D, else (samples, outputs)."""
-        check_is_fitted(self, "network_")
-        X = finite_array(validate_data(self, X, reset=False, dtype=np.float64,
-                                       ensure_all_finite=False), "X", ndim=2)
+        validation = _sklearn("predict")
+        validation.check_is_fitted(self, "network_")
+        X = finite_array(validation.validate_data(self, X, reset=False, dtype=np.float64,
+                                                  ensure_all_finite=False), "X", ndim=2)
         out = self.network_.predict(X)
         return out[:, 0] if self._y_1d else out
 
-    def __sklearn_tags__(self) -> Any:
-        tags = super().__sklearn_tags__()
-        tags.target_tags.multi_output = True
-        tags.target_tags.single_output = True
-        return tags
+    def score(self, X: Any, y: Any) -> float:
+        """R^2 of ``predict(X)`` against ``y``, averaged uniformly over the outputs."""
+        _sklearn("score")
+        from sklearn.metrics import r2_score
+
+        return float(r2_score(y, self.predict(X)))

@@ -92,7 +92,8 @@ def prediction_problem(trajectories: TrajectoriesLike, axis: str,
     Parameters
     ----------
     trajectories : uavstudy.data.TrajectorySet or path
-        Not a bare positions array: see :func:`as_prediction_set`.
+        Not a bare positions array: see
+        :func:`~uavstudy.prediction.as_prediction_set`.
     axis : {'x', 'y', 'z'}
     inputs : {'axis', 'all'}
         ``axis``: that axis's [start, intermediate, destination];
