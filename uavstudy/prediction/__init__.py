@@ -27,6 +27,7 @@ from .activations import ACTIVATIONS
 from .activations import ADAPTOSWELLIGAUSS_VARIANTS
 from .activations import PAPER_ACTIVATIONS
 from .activations import Activation
+from .activations import ActivationLike
 from .activations import activation_from_config
 from .activations import activation_names
 from .activations import get_activation
@@ -76,6 +77,7 @@ __all__ = [
     "ACTIVATIONS",
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "Activation",
+    "ActivationLike",
     "CLEAN_TEST",
     "CODED_VARIANTS",
     "FitnetRegressor",

@@ -21,6 +21,8 @@ from typing import Any, Iterable, Mapping, Optional
 import numpy as np
 
 from .._checks import InputError, real
+from ..data.convert import Trajectories
+from ..data.trajectory_set import TrajectorySet
 from ..paper import ACTIVATION_HYPERPARAMETERS
 from .activations import ADAPTOSWELLIGAUSS_VARIANTS, AdaptoSwelliGauss
 from .activations import ContinuousAdaptoSwelliGauss, get_activation
@@ -55,7 +57,7 @@ def ablation_parts(join: str = "offset") -> dict:
     return parts
 
 
-def hyperparameter_sweeps(trajectories: Any, grids: Mapping[str, Iterable[float]], *,
+def hyperparameter_sweeps(trajectories: Trajectories, grids: Mapping[str, Iterable[float]], *,
                           axis: str = "x", seeds: Any = range(3),
                           base: Optional[Mapping[str, float]] = None, **options: Any) -> Any:
     """One-at-a-time sweeps of AdaptoSwelliGauss's hyperparameters (section 4.1).
@@ -107,7 +109,7 @@ def hyperparameter_sweeps(trajectories: Any, grids: Mapping[str, Iterable[float]
     return df
 
 
-def noise_free_flight(flight: Any) -> Any:
+def noise_free_flight(flight: Trajectories) -> TrajectorySet:
     """The routes of a ``flight`` set flown again without wind gusts and sensor noise.
 
     SPEC section 1: the ``flight`` positions carry the gusts and the sensor

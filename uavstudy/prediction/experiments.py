@@ -32,6 +32,8 @@ import numpy as np
 
 from .._checks import InputError, choice, positive_int, real, seed_list
 from .._display import SummaryDisplay
+from ..data.convert import Trajectories
+from ..data.trajectory_set import TrajectorySet
 from .activations import RESERVED_NAMES, Activation, ActivationLike, PAPER_ACTIVATIONS
 from .activations import get_activation
 from .levenberg_marquardt import (TrainingRecord, check_training_memory, train_lm,
@@ -168,7 +170,8 @@ def _label(activation: ActivationLike) -> str:
     return activation if isinstance(activation, str) else get_activation(activation).name
 
 
-def _check_reference(trajectories: Any, reference: Any) -> Any:
+def _check_reference(trajectories: TrajectorySet,
+                     reference: Optional[Trajectories]) -> Optional[TrajectorySet]:
     if reference is None:
         return None
     ref = as_prediction_set(reference, "reference")
@@ -179,8 +182,8 @@ def _check_reference(trajectories: Any, reference: Any) -> Any:
     return ref
 
 
-def _problem(trajectories: Any, axis: str, inputs: str, seed: int, noise: float,
-             reference: Any, ratios: Sequence[float]) -> tuple:
+def _problem(trajectories: Trajectories, axis: str, inputs: str, seed: int, noise: float,
+             reference: Optional[Trajectories], ratios: Sequence[float]) -> tuple:
     """Inputs, (noisy) targets, clean reference targets or None, split, init generator."""
     ts = as_prediction_set(trajectories)
     axis = choice(axis, "axis", AXES)
@@ -214,8 +217,9 @@ def _metrics(t: np.ndarray, ref: Optional[np.ndarray], predictions: list, split:
     return out
 
 
-def train_axis(trajectories: Any, axis: str, activation: ActivationLike = "tanh", *,
-               seed: int = 0, noise: float = 0.0, reference: Any = None, hidden: int = 15,
+def train_axis(trajectories: Trajectories, axis: str, activation: ActivationLike = "tanh", *,
+               seed: int = 0, noise: float = 0.0, reference: Optional[Trajectories] = None,
+               hidden: int = 15,
                epochs: int = 1000, inputs: str = "axis", ratios: Sequence[float] = _RATIOS,
                fit_scaling: str = "train", error_units: str = "original",
                **trainlm: Any) -> TrainedRun:
@@ -281,8 +285,8 @@ def train_axis(trajectories: Any, axis: str, activation: ActivationLike = "tanh"
                       _metrics(t, ref, predictions, split), noise)
 
 
-def linear_baseline(trajectories: Any, axis: str, *, seed: int = 0, noise: float = 0.0,
-                    reference: Any = None, inputs: str = "axis",
+def linear_baseline(trajectories: Trajectories, axis: str, *, seed: int = 0, noise: float = 0.0,
+                    reference: Optional[Trajectories] = None, inputs: str = "axis",
                     ratios: Sequence[float] = _RATIOS, dataset: str = "") -> list:
     """An affine least-squares map from the inputs to the 201 positions, on the same split.
 
@@ -314,7 +318,7 @@ def linear_baseline(trajectories: Any, axis: str, *, seed: int = 0, noise: float
 
 # --- the grid ----------------------------------------------------------------------------------
 @functools.lru_cache(maxsize=4)
-def _load_cached(path: str, mtime_ns: int, size: int) -> Any:
+def _load_cached(path: str, mtime_ns: int, size: int) -> TrajectorySet:
     return as_prediction_set(path)
 
 
@@ -444,9 +448,10 @@ def _process_pool(workers: int, activations: Iterable[Activation]) -> Any:
     return cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context(method))
 
 
-def run_grid(trajectories: Any, *, axes: Iterable[str] = AXES,
+def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
              activations: Union[Iterable[Any], Mapping[str, Any]] = PAPER_ACTIVATIONS,
-             seeds: Any = range(5), noise: Any = None, reference: Any = None, hidden: int = 15,
+             seeds: Any = range(5), noise: Any = None,
+             reference: Optional[Trajectories] = None, hidden: int = 15,
              epochs: int = 1000, inputs: str = "axis", ratios: Sequence[float] = _RATIOS,
              baseline: bool = True, dataset: str = "", workers: int = 1, executor: Any = None,
              progress: bool = False, **options: Any) -> Any:

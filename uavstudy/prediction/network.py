@@ -34,6 +34,8 @@ import numpy as np
 
 from .._checks import InputError, as_rng, choice, finite_array, positive_int, real
 from .._display import SummaryDisplay
+from ..data.convert import Trajectories
+from ..data.trajectory_set import TrajectorySet
 from .activations import Activation, ActivationLike, get_activation
 
 __all__ = [
@@ -51,18 +53,17 @@ __all__ = [
 
 INPUT_MODES = ("axis", "all")
 _AXES = ("x", "y", "z")
-#: What the prediction functions accept as trajectories: a TrajectorySet or a file path.
-TrajectoriesLike = Any
 
 
 # --- data: the prediction problem of one axis ------------------------------------------
-def as_prediction_set(data: TrajectoriesLike, name: str = "trajectories") -> Any:
+def as_prediction_set(data: Trajectories, name: str = "trajectories") -> TrajectorySet:
     """The trajectories as a :class:`~uavstudy.data.TrajectorySet` that knows its waypoints.
 
     Every prediction function takes its trajectories through this:
-    :func:`uavstudy.data.as_trajectories` reads a set, a path or an array, and
-    a set without waypoints (a bare positions array) is refused with one
-    line, since the networks learn each UAV's positions from its waypoints.
+    :func:`uavstudy.data.as_trajectories` reads a set, a path or an array (the
+    study's one input type, :data:`uavstudy.data.Trajectories`), and a set
+    without waypoints (a bare positions array) is refused with one line, since
+    the networks learn each UAV's positions from its waypoints.
 
     Examples
     --------
@@ -85,7 +86,7 @@ trajectory file (.npz, .csv, .mat)
     return ts
 
 
-def prediction_problem(trajectories: TrajectoriesLike, axis: str,
+def prediction_problem(trajectories: Trajectories, axis: str,
                        inputs: str = "axis") -> tuple[np.ndarray, np.ndarray]:
     """Inputs and targets of one axis's network (SPEC section 2).
 
