@@ -11,6 +11,9 @@ dependencies:
   - tqdm>=4.66,<5
   - networkx>=3.2,<4
   - threadpoolctl>=3.1,<4
+  - dask>=2024.8,<2027
+  - distributed>=2024.8,<2027
+  - bokeh>=3.1,<4
   - jupyter-book>=1.0.4.post1,<2
   - sphinx>=7,<8
   - myst-nb>=1.1,<2
