@@ -18,6 +18,7 @@ COMMAND_GROUPS = (
     "uavstudy.cli.book",
     "uavstudy.cli.icdab",
     "uavstudy.cli.prediction",
+    "uavstudy.cli.sweep",
 )
 
 

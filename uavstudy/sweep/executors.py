@@ -1,0 +1,354 @@
+"""Where a sweep's cells run: in this process, a local process pool, any executor, or Dask.
+
+Every path calls :func:`run_cell` on each cell and hands the outcome to
+``on_done(index, outcome)`` in this process, which writes the store, so the
+workers never need to see the store's folder.
+
+* The local pool (:func:`run_local_pool`) is a standard-library
+  ``ProcessPoolExecutor`` started with ``fork`` where the platform has it (the
+  cells, with classes defined in a notebook, reach the workers without being
+  pickled). When a worker process dies, the pool is started again and the
+  cells that were running are tried again, up to ``retries`` times each.
+* Any ``concurrent.futures.Executor`` (:func:`run_executor`).
+* A ``dask.distributed.Client`` (:func:`run_dask`): the scheduler itself runs
+  the tasks of a lost worker again elsewhere. :func:`dask_client` connects
+  to a scheduler, or starts a ``LocalCluster``.
+"""
+from __future__ import annotations
+
+import collections
+import concurrent.futures as cf
+import contextlib
+import itertools
+import math
+import multiprocessing as mp
+import numbers
+import os
+import signal
+import sys
+import time
+from concurrent.futures.process import BrokenProcessPool
+from typing import NamedTuple
+
+from .._checks import InputError
+
+__all__ = [
+    "CONNECT_TIMEOUT_S",
+    "Outcome",
+    "dask_client",
+    "default_workers",
+    "is_dask_client",
+    "pool_context",
+    "run_cell",
+    "run_dask",
+    "run_executor",
+    "run_in_process",
+    "run_local_pool",
+]
+
+#: Seconds to wait for a Dask scheduler to answer.
+CONNECT_TIMEOUT_S = 10.0
+
+_MAX_ERROR = 300
+
+
+class Outcome(NamedTuple):
+    """What one cell gave: its record, or the one-line error, and its wall time."""
+
+    record: dict | None
+    error: str | None
+    wall_time_s: float
+
+
+def default_workers() -> int:
+    """The processes a local pool uses: the CPUs this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def one_line(exc: BaseException) -> str:
+    """``ExceptionType: message`` on one line, cut to a few hundred characters."""
+    text = " ".join(str(exc).split())
+    line = f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+    return line if len(line) <= _MAX_ERROR else line[:_MAX_ERROR - 3] + "..."
+
+
+def run_cell(function, params: dict, seed: int) -> Outcome:
+    """Run one cell; a task that raises gives its one-line error instead of a record."""
+    started = time.perf_counter()
+    try:
+        record = _flat_record(function(dict(params), seed), params)
+        error = None
+    except Exception as exc:  # noqa: BLE001 - recorded, and the others go on
+        record, error = None, one_line(exc)
+    return Outcome(record, error, time.perf_counter() - started)
+
+
+def _flat_record(record, params) -> dict:
+    """The task's record with plain Python values, or TypeError/ValueError saying what is wrong."""
+    from .tasks import RESERVED_COLUMNS
+
+    if not isinstance(record, dict):
+        raise TypeError(f"the task returned {type(record).__name__}, not a dict")
+    out = {}
+    for k, v in record.items():
+        if not isinstance(k, str):
+            raise TypeError(f"the task's record has a key {k!r} that is not text")
+        if k in params or k in RESERVED_COLUMNS:
+            raise ValueError(f"the task's record field {k!r} clashes with a column of the table")
+        out[k] = _plain(k, v)
+    return out
+
+
+def _plain(key, v):
+    if v is None or isinstance(v, (bool, str)):
+        return v
+    if type(v).__module__ == "numpy" and hasattr(v, "item") and getattr(v, "ndim", 1) == 0:
+        v = v.item()
+        if v is None or isinstance(v, (bool, str)):
+            return v
+    if isinstance(v, numbers.Integral):
+        return int(v)
+    if isinstance(v, numbers.Real):
+        return float(v)
+    raise TypeError(f"the task's record field {key!r} is {type(v).__name__}; a record holds "
+                    f"text, numbers, booleans or None")
+
+
+def failed(error: str) -> Outcome:
+    """The outcome of a cell that could not be run."""
+    return Outcome(None, error, math.nan)
+
+
+# --- in this process --------------------------------------------------------------------------
+def run_in_process(calls, on_done) -> None:
+    """Run every cell here, one after the other (a worker that dies takes this process with it)."""
+    for index, function, params, seed in calls:
+        on_done(index, run_cell(function, params, seed))
+
+
+# --- the local process pool -------------------------------------------------------------------
+# Cells of the running pools, by run: forked workers inherit them instead of unpickling them.
+_INHERITED: dict = {}
+_RUN_IDS = itertools.count()
+
+
+def pool_context():
+    """The start method of the local pool: ``fork`` where the platform has it, else ``spawn``."""
+    methods = mp.get_all_start_methods()
+    return mp.get_context("fork" if "fork" in methods and sys.platform != "darwin" else "spawn")
+
+
+def _worker_init() -> None:
+    # Ctrl-C stops the sweep in the parent, which then ends the workers
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(1)  # one BLAS thread per worker: the workers share the cores
+    except Exception:  # noqa: BLE001 - a speed setting only
+        pass
+
+
+def _inherited_call(run_id: int, index: int) -> Outcome:
+    function, params, seed = _INHERITED[run_id][index]
+    return run_cell(function, params, seed)
+
+
+def run_local_pool(calls, workers: int, retries: int, on_done) -> None:
+    """Run the cells in ``workers`` processes, and again where a worker died.
+
+    At most ``workers`` cells are in flight, one per process. A process that
+    dies breaks the whole pool, so every cell in flight then is charged one
+    attempt (the one that killed it and those that ran beside it), and the
+    pool is started again. A cell is tried ``1 + retries`` times at most,
+    then recorded as failed (``BrokenProcessPool: ...``).
+    """
+    calls = list(calls)
+    ctx = pool_context()
+    inherit = ctx.get_start_method() == "fork"
+    run_id = next(_RUN_IDS)
+    by_index = {c[0]: c[1:] for c in calls}
+    if inherit:
+        _INHERITED[run_id] = by_index
+    pending = collections.deque(c[0] for c in calls)
+    attempts = dict.fromkeys(pending, 0)
+    try:
+        while pending:
+            hit = _pool_round(pending, by_index, min(workers, len(pending)), ctx, inherit,
+                              run_id, on_done)
+            again = []
+            for index in hit:
+                attempts[index] += 1
+                if attempts[index] > retries:
+                    on_done(index, failed(f"BrokenProcessPool: a worker process died while "
+                                          f"running this cell ({attempts[index]} attempts)"))
+                else:
+                    again.append(index)
+            pending.extendleft(sorted(again, reverse=True))
+    finally:
+        _INHERITED.pop(run_id, None)
+
+
+def _pool_round(pending, by_index, workers, ctx, inherit, run_id, on_done) -> list:
+    """Run cells from the front of ``pending`` until all are done or the pool breaks.
+
+    Returns the cells in flight when it broke (empty when it did not).
+    """
+    pool = cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
+    inflight: dict = {}
+    broken = False
+    try:
+        while pending or inflight:
+            while pending and len(inflight) < workers and not broken:
+                index = pending[0]
+                try:
+                    if inherit:
+                        fut = pool.submit(_inherited_call, run_id, index)
+                    else:
+                        fut = pool.submit(run_cell, *by_index[index])
+                except BrokenProcessPool:
+                    broken = True
+                    break
+                pending.popleft()
+                inflight[fut] = index
+            if not broken:
+                cf.wait(inflight, return_when=cf.FIRST_COMPLETED)
+                broken = _collect(inflight, on_done)
+            if broken:
+                # the pool fails every cell in flight at once: keep those that finished before
+                cf.wait(inflight, timeout=30)
+                _collect(inflight, on_done)
+                return sorted(inflight.values())
+        return []
+    finally:
+        _close_pool(pool, kill=broken or bool(inflight))
+
+
+def _collect(inflight: dict, on_done) -> bool:
+    """Hand over the finished cells (in grid order) and drop them; True if the pool broke."""
+    broken = False
+    for fut in sorted((f for f in inflight if f.done()), key=inflight.get):
+        try:
+            outcome = fut.result()
+        except BrokenProcessPool:
+            broken = True
+            continue
+        except Exception as exc:  # noqa: BLE001 - e.g. an outcome that cannot be pickled
+            outcome = failed(one_line(exc))
+        on_done(inflight.pop(fut), outcome)
+    return broken
+
+
+def _close_pool(pool, kill: bool) -> None:
+    if kill:
+        processes = list(getattr(pool, "_processes", {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            with contextlib.suppress(Exception):
+                p.terminate()
+        for p in processes:
+            with contextlib.suppress(Exception):
+                p.join(5)
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+# --- any concurrent.futures executor ----------------------------------------------------------
+def run_executor(executor, calls, on_done) -> None:
+    """Run the cells on a ``concurrent.futures.Executor`` (its workers must unpickle them)."""
+    futures = {executor.submit(run_cell, function, params, seed): index
+               for index, function, params, seed in calls}
+    try:
+        for fut in cf.as_completed(futures):
+            try:
+                outcome = fut.result()
+            except Exception as exc:  # noqa: BLE001 - the executor failed this cell
+                outcome = failed(one_line(exc))
+            on_done(futures[fut], outcome)
+    finally:
+        for fut in futures:
+            fut.cancel()
+
+
+# --- Dask -------------------------------------------------------------------------------------
+def is_dask_client(obj) -> bool:
+    """True for a ``dask.distributed.Client`` (without importing Dask)."""
+    return type(obj).__module__.startswith("distributed") and hasattr(obj, "scheduler_info")
+
+
+def _distributed():
+    try:
+        import distributed
+    except ImportError:
+        raise InputError("running on a Dask scheduler needs dask.distributed: "
+                         "pip install -e '.[cluster]'") from None
+    return distributed
+
+
+def run_dask(client, calls, keys, retries: int, on_done) -> None:
+    """Run the cells on a Dask cluster; ``keys[index]`` names each cell's task there.
+
+    Dask runs a lost worker's tasks again on the others (up to the
+    scheduler's ``allowed-failures``); ``retries`` re-runs a task that failed
+    for another reason than the cell's own error (which is recorded).
+    """
+    distributed = _distributed()
+    futures, index_of = [], {}
+    for index, function, params, seed in calls:
+        fut = client.submit(run_cell, function, params, seed, key=keys[index], pure=False,
+                            retries=retries)
+        futures.append(fut)
+        index_of[fut.key] = index
+    try:
+        for fut in distributed.as_completed(futures, loop=client.loop):
+            try:
+                outcome = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker
+                outcome = failed(one_line(exc))
+            on_done(index_of[fut.key], outcome)
+            fut.release()
+    finally:
+        with contextlib.suppress(Exception):
+            client.cancel(futures)
+
+
+@contextlib.contextmanager
+def dask_client(scheduler: str, workers: int | None = None, timeout: float = CONNECT_TIMEOUT_S,
+                retries: int = 2, log=None):
+    """A Dask client on ``scheduler``: ``'local'`` (a new LocalCluster) or an address.
+
+    ``'local'`` starts ``workers`` processes of one thread each, on this
+    machine, and logs its dashboard address. An address (``tcp://host:port``)
+    that does not answer within ``timeout`` seconds is refused with one line.
+    """
+    distributed = _distributed()
+    log = log or (lambda text: print(text, file=sys.stderr))
+    cluster = None
+    if scheduler == "local":
+        import dask
+
+        n = workers or default_workers()
+        # a task is given up after this many of its workers died
+        with dask.config.set({"distributed.scheduler.allowed-failures": max(1, retries)}):
+            cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                               dashboard_address="127.0.0.1:0")
+        log(f"Dask LocalCluster: {n} workers at {cluster.scheduler_address}; "
+            f"dashboard {cluster.dashboard_link}")
+        target = cluster
+    else:
+        target = scheduler
+    try:
+        try:
+            client = distributed.Client(target, timeout=timeout, set_as_default=False)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            raise InputError(f"cannot reach the Dask scheduler at {scheduler!r} within "
+                             f"{timeout:g} s ({one_line(exc)})") from None
+        try:
+            yield client
+        finally:
+            client.close()
+    finally:
+        if cluster is not None:
+            cluster.close()
