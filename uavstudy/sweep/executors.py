@@ -161,10 +161,12 @@ def run_local_pool(calls, workers: int, retries: int, on_done) -> None:
     """Run the cells in ``workers`` processes, and again where a worker died.
 
     At most ``workers`` cells are in flight, one per process. A process that
-    dies breaks the whole pool, so every cell in flight then is charged one
-    attempt (the one that killed it and those that ran beside it), and the
-    pool is started again. A cell is tried ``1 + retries`` times at most,
-    then recorded as failed (``BrokenProcessPool: ...``).
+    dies breaks the whole pool: each cell in flight then is charged one
+    attempt (the one that killed its process, and those beside it, cannot be
+    told apart) and is run again alone in a new pool, where a death is its
+    own. A cell is tried ``1 + retries`` times at most, then recorded as
+    failed (``BrokenProcessPool: ...``); a cell that ran beside it needs one
+    retry to clear itself.
     """
     calls = list(calls)
     ctx = pool_context()
@@ -174,20 +176,23 @@ def run_local_pool(calls, workers: int, retries: int, on_done) -> None:
     if inherit:
         _INHERITED[run_id] = by_index
     pending = collections.deque(c[0] for c in calls)
+    suspects: collections.deque = collections.deque()
     attempts = dict.fromkeys(pending, 0)
     try:
-        while pending:
-            hit = _pool_round(pending, by_index, min(workers, len(pending)), ctx, inherit,
-                              run_id, on_done)
-            again = []
+        while pending or suspects:
+            if suspects:
+                hit = _pool_round(collections.deque([suspects.popleft()]), by_index, 1, ctx,
+                                  inherit, run_id, on_done)
+            else:
+                hit = _pool_round(pending, by_index, min(workers, len(pending)), ctx, inherit,
+                                  run_id, on_done)
             for index in hit:
                 attempts[index] += 1
                 if attempts[index] > retries:
                     on_done(index, failed(f"BrokenProcessPool: a worker process died while "
                                           f"running this cell ({attempts[index]} attempts)"))
                 else:
-                    again.append(index)
-            pending.extendleft(sorted(again, reverse=True))
+                    suspects.append(index)
     finally:
         _INHERITED.pop(run_id, None)
 

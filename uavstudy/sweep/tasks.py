@@ -243,23 +243,39 @@ def _takes_var_keyword(function) -> bool:
     return any(p.kind is p.VAR_KEYWORD for p in inspect.signature(function).parameters.values())
 
 
-def _float_keys(*functions) -> set:
-    """Parameters annotated as float (not int), or without annotation but with a float default."""
+def _typed_keys(functions, kind: str) -> set:
+    """Parameters annotated as ``kind`` ('int' or 'float') and not the other.
+
+    A parameter without annotation counts by the type of its default.
+    """
+    other = {"int": "float", "float": "int"}[kind]
     names = set()
     for fn in functions:
         for p in inspect.signature(fn).parameters.values():
             ann = "" if p.annotation is p.empty else str(p.annotation)
-            if re.search(r"\bfloat\b", ann) and not re.search(r"\bint\b", ann):
-                names.add(p.name)
-            elif not ann and isinstance(p.default, float):
+            if ann:
+                if re.search(rf"\b{kind}\b", ann) and not re.search(rf"\b{other}\b", ann):
+                    names.add(p.name)
+            elif type(p.default).__name__ == kind:
                 names.add(p.name)
     return names
 
 
-def _as_floats(params: dict, names: set) -> dict:
-    """Ints given for float parameters become floats, so that ``1`` and ``1.0`` are one cell."""
-    return {k: float(v) if k in names and isinstance(v, int) and not isinstance(v, bool) else v
-            for k, v in params.items()}
+def _numbers(params: dict, functions) -> dict:
+    """One spelling per number, so that ``1`` and ``1.0`` are one cell.
+
+    An int given for a float parameter becomes a float, and a whole float
+    given for an int parameter an int.
+    """
+    floats, ints = _typed_keys(functions, "float"), _typed_keys(functions, "int")
+    out = {}
+    for k, v in params.items():
+        if k in floats and isinstance(v, int) and not isinstance(v, bool):
+            v = float(v)
+        elif k in ints and isinstance(v, float) and v.is_integer():
+            v = int(v)
+        out[k] = v
+    return out
 
 
 def _probe(function, *args, **kwargs) -> None:
@@ -313,7 +329,7 @@ def _icdab_validate(params: dict) -> dict:
 
     p = dict(params)
     p["n_uavs"], p["generator"] = _check_swarm(p["n_uavs"], p["generator"])
-    run = _as_floats({k: v for k, v in p.items() if k not in _SWARM_KEYS}, _float_keys(run_icdab))
+    run = _numbers({k: v for k, v in p.items() if k not in _SWARM_KEYS}, [run_icdab])
     # run_icdab checks every parameter before it works: let it, on a 2-UAV swarm
     _probe(run_icdab, _probe_swarm(), **run)
     return {**p, **run}
@@ -435,8 +451,8 @@ def _train_validate(params: dict) -> dict:
             raise InputError("data_sha256 applies only with data (a file)")
         p["n_uavs"], p["generator"] = _check_swarm(p["n_uavs"], p["generator"])
         p["data_seed"] = positive_int(p["data_seed"], "data_seed", minimum=0)
-    options = _as_floats({k: v for k, v in p.items() if k not in _DATA_KEYS},
-                         _float_keys(train_axis, train_lm))
+    options = _numbers({k: v for k, v in p.items() if k not in _DATA_KEYS},
+                       [train_axis, train_lm])
     trajectories = _dataset(*(p[k] for k in _DATA_KEYS))
     probe = dict(options)
     axis, activation = probe.pop("axis"), probe.pop("activation")
@@ -488,10 +504,11 @@ def train_record(run) -> dict:
 
     Every metric of every split as ``<split>_<metric>`` (``test_mse`` in m^2,
     ``test_smape`` in %, ``test_n`` terms, ``test_smape_left_out`` ...),
-    then ``epochs``, ``best_epoch`` and ``stop_reason``.
+    then ``n_epochs`` (epochs run: ``epochs`` is the grid key of the maximum),
+    ``best_epoch`` and ``stop_reason``.
     """
     record = {f"{split}_{name}": value for split in ("train", "val", "test")
               for name, value in run.metrics[split].items()}
-    record.update(epochs=int(run.record.epochs), best_epoch=int(run.record.best_epoch),
+    record.update(n_epochs=int(run.record.epochs), best_epoch=int(run.record.best_epoch),
                   stop_reason=str(run.record.stop_reason))
     return record
