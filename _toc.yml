@@ -5,6 +5,7 @@ parts:
   - caption: Preamble
     chapters:
       - file: book/how_to_run
+      - file: book/cluster
   - caption: Foundations
     chapters:
       - file: notebooks/01_data_generation

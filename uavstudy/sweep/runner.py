@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import sys
+import uuid
 from dataclasses import dataclass
 
 from .._checks import InputError, positive_int, real, seed_list
@@ -169,8 +170,10 @@ def run_grid(task, grid=None, seeds=(0,), *, executor=None, scheduler: str | Non
     calls = [(i, task.function, params[cells[i][0]], cells[i][1]) for i in todo]
     try:
         if calls:
+            # Dask task names: the cell key and this run (a cancelled run's names stay taken)
+            run = uuid.uuid4().hex[:8]
             _run(mode, calls, workers, executor, scheduler, retries, timeout, on_done,
-                 {i: f"uavstudy-{task.name}-{keys[i]}" for i in todo})
+                 {i: f"uavstudy-{task.name}-{keys[i]}-{run}" for i in todo})
     finally:
         bar.close()
 
