@@ -23,7 +23,7 @@ import time
 
 from _timing import best_of
 from uavstudy.sweep import Task, get_task, run_grid
-from uavstudy.sweep.tasks import icdab_cell
+from uavstudy.sweep.study_tasks import icdab_cell
 
 N_SMALL = 400  # cells of the overhead measurement
 

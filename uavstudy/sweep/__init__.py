@@ -11,13 +11,13 @@ from .grid import describe
 from .grid import expand_grid
 from .runner import SweepResult
 from .runner import run_grid
+from .study_tasks import icdab_record
+from .study_tasks import train_record
 from .tasks import REQUIRED
 from .tasks import Task
 from .tasks import get_task
-from .tasks import icdab_record
 from .tasks import register_task
 from .tasks import task_names
-from .tasks import train_record
 from .tasks import unregister_task
 
 __all__ = [
