@@ -101,16 +101,17 @@ class LocalhostCluster:
         return "\n".join(p.read_text(errors="replace")[-2000:] for p in self.logs)
 
     def close(self) -> None:
-        procs = [*self.workers, self.scheduler]
-        for p in procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-        for p in procs:
-            try:
-                p.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait(timeout=10)
+        # the workers first: a worker whose scheduler went first lingers for seconds
+        for group in (self.workers, [self.scheduler]):
+            for p in group:
+                if p.poll() is None:
+                    p.send_signal(signal.SIGTERM)
+            for p in group:
+                try:
+                    p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(timeout=10)
 
 
 @contextlib.contextmanager
@@ -254,16 +255,18 @@ def test_killing_a_worker_during_a_sweep_still_gives_the_same_table(tmp_path):
             killed = {}
 
             def kill_a_busy_worker(done, total):
-                if done == 2 and not killed:
+                if done >= 2 and not killed and done <= total - 4:
                     busy = {a: ks for a, ks in client.processing().items() if ks}
-                    address, keys = sorted(busy.items())[0]
-                    pid = client.run(os.getpid, workers=[address])[address]
-                    os.kill(pid, signal.SIGKILL)
-                    killed.update(pid=pid, keys=set(map(str, keys)))
+                    if busy:
+                        address, keys = sorted(busy.items())[0]
+                        pid = client.run(os.getpid, workers=[address])[address]
+                        os.kill(pid, signal.SIGKILL)
+                        killed.update(pid=pid, keys=set(map(str, keys)))
 
             grid = {"a": [7]}
             r = run_grid(SLOW, grid, seeds="0:10", executor=client, store=tmp_path / "s",
                          progress=kill_a_busy_worker)
+            assert killed, "no worker was busy to be killed"
             proc = next(p for p in cluster.workers if p.pid == killed["pid"])
             assert proc.wait(timeout=10) == -signal.SIGKILL
             survivors = set(client.run(os.getpid).values())
