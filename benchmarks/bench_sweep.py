@@ -17,6 +17,7 @@ Run: ``python benchmarks/bench_sweep.py [--no-dask]``.
 from __future__ import annotations
 
 import os
+import resource
 import sys
 import tempfile
 import time
@@ -69,28 +70,38 @@ def overhead() -> None:
               f"{verdict(per_cell <= 5)}")
 
 
+def children_cpu() -> float:
+    """CPU seconds of the ended child processes of this one (the pool's workers)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def icdab_grid(dask: bool) -> None:
     task = get_task("icdab")
     grid = {"safe_distance": [0.5, 2.3]}
     seeds = range(20)
     params = [task.check({"safe_distance": v}) for v in grid["safe_distance"]]
 
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     for p in params:
         for s in seeds:
             icdab_cell(p, s)
-    direct = time.perf_counter() - started
+    direct, direct_cpu = time.perf_counter() - started, time.process_time() - cpu
 
-    started = time.perf_counter()
+    started, cpu, child = time.perf_counter(), time.process_time(), children_cpu()
     pool = run_grid("icdab", grid, seeds, workers=2)
     t_pool = time.perf_counter() - started
+    pool_cpu = time.process_time() - cpu + children_cpu() - child
     ref = pool.table.drop(columns=["wall_time_s"])
 
     print("\n40-cell ICDAB grid: seeds 0:20 x safe_distance 0.5, 2.3, 500 UAVs, verified")
-    print("                                         seconds   speed-up")
-    print(f"  cells one after the other (baseline) {direct:9.2f}    1.00")
-    print(f"  local pool, 2 workers                {t_pool:9.2f}    {direct / t_pool:.2f}   "
-          f"target >= 1.6x: {verdict(direct / t_pool >= 1.6)}")
+    print("  (CPUs used = CPU seconds / seconds: what the machine gave, at most 2 here)")
+    print("                                         seconds   speed-up   CPU s   CPUs used")
+    print(f"  cells one after the other (baseline) {direct:9.2f}    1.00   {direct_cpu:9.1f}"
+          f"   {direct_cpu / direct:5.2f}")
+    print(f"  local pool, 2 workers                {t_pool:9.2f}    {direct / t_pool:.2f}"
+          f"   {pool_cpu:9.1f}   {pool_cpu / t_pool:5.2f}   target >= 1.6x: "
+          f"{verdict(direct / t_pool >= 1.6)}")
     if not dask:
         return
     from distributed import Client, LocalCluster
@@ -100,12 +111,16 @@ def icdab_grid(dask: bool) -> None:
                       dashboard_address=None) as cluster, Client(cluster) as client:
         up = time.perf_counter() - started
         run_grid("icdab", {"n_uavs": [20], "verify": [False]}, range(4), executor=client)
+        before = client.run(time.process_time)
         started = time.perf_counter()
         on_dask = run_grid("icdab", grid, seeds, executor=client)
         t_dask = time.perf_counter() - started
+        after = client.run(time.process_time)
+    dask_cpu = sum(after.values()) - sum(before.values())
     assert on_dask.table.drop(columns=["wall_time_s"]).equals(ref), "Dask table differs"
-    print(f"  localhost Dask cluster, 2 workers    {t_dask:9.2f}    {direct / t_dask:.2f}   "
-          f"(cluster start {up:.1f} s, not counted)")
+    print(f"  localhost Dask cluster, 2 workers    {t_dask:9.2f}    {direct / t_dask:.2f}"
+          f"   {dask_cpu:9.1f}   {dask_cpu / t_dask:5.2f}   (start {up:.1f} s, not counted;"
+          f" CPU of the workers only)")
 
 
 def main() -> None:

@@ -610,3 +610,13 @@ def test_cli_help_lists_sweep():
     assert out.returncode == 0
     assert "--scheduler" in out.stdout and "--out-dir" in out.stdout
     assert textwrap.dedent("uavstudy sweep icdab --seeds 0:20") in out.stdout
+
+
+def test_dask_is_imported_only_when_asked_for():
+    code = ("import sys; from uavstudy.sweep import run_grid; "
+            "run_grid('icdab', {'n_uavs': [30], 'verify': [False]}, seeds='0:2', workers=2); "
+            "print(sorted(m for m in ('dask', 'distributed') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
