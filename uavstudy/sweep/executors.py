@@ -325,8 +325,10 @@ def dask_client(scheduler: str, workers: int | None = None, timeout: float = CON
     """A Dask client on ``scheduler``: ``'local'`` (a new LocalCluster) or an address.
 
     ``'local'`` starts ``workers`` processes of one thread each, on this
-    machine, and logs its dashboard address. An address (``tcp://host:port``)
-    that does not answer within ``timeout`` seconds is refused with one line.
+    machine, whose scheduler gives up a cell after ``retries`` of its workers
+    died, and logs its dashboard address. An address (``tcp://host:port``)
+    that does not answer within ``timeout`` seconds is refused with one line
+    (the scheduler's own ``allowed-failures`` applies there).
     """
     distributed = _distributed()
     log = log or (lambda text: print(text, file=sys.stderr))
@@ -336,7 +338,7 @@ def dask_client(scheduler: str, workers: int | None = None, timeout: float = CON
 
         n = workers or default_workers()
         # a task is given up after this many of its workers died
-        with dask.config.set({"distributed.scheduler.allowed-failures": max(1, retries)}):
+        with dask.config.set({"distributed.scheduler.allowed-failures": retries}):
             cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                                dashboard_address="127.0.0.1:0")
         log(f"Dask LocalCluster: {n} workers at {cluster.scheduler_address}; "
