@@ -146,24 +146,25 @@ def test_icdab_keys_are_read_from_run_icdab(monkeypatch):
     keys = get_task("icdab").defaults()
     sig = inspect.signature(pipeline.run_icdab).parameters
     assert list(keys)[:2] == ["n_uavs", "generator"]
-    assert {k: keys[k] for k in list(sig)[1:]} == {k: p.default for k, p in list(sig.items())[1:]}
+    expected = {k: p.default for k, p in list(sig.items())[1:] if k != "times"}
+    assert {k: keys[k] for k in list(keys)[2:]} == expected
 
     real = pipeline.run_icdab
     seen = []
 
-    def run_icdab(data, *args, time_model: str = "samples", padding: str = "linear", **kwargs):
-        seen.append((time_model, padding))
+    def run_icdab(data, *args, knob_a: str = "off", knob_b: int = 3, **kwargs):
+        seen.append((knob_a, knob_b))
         return real(data, *args, **kwargs)
 
     added = [inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d)
-             for n, d in (("time_model", "samples"), ("padding", "linear"))]
+             for n, d in (("knob_a", "off"), ("knob_b", 3))]
     run_icdab.__signature__ = inspect.signature(real).replace(
         parameters=[*sig.values(), *added])
     # a parameter added to run_icdab later is a grid key with no change to the runner
     monkeypatch.setattr(pipeline, "run_icdab", run_icdab)
-    r = run_grid("icdab", {**FAST_ICDAB, "time_model": ["linear"]}, seeds=[4], workers=1)
-    assert seen == [("linear", "linear")] * 2  # the validation probe, then the cell
-    assert r.table.loc[0, "time_model"] == "linear" and r.table.loc[0, "padding"] == "linear"
+    r = run_grid("icdab", {**FAST_ICDAB, "knob_a": ["on"]}, seeds=[4], workers=1)
+    assert seen == [("on", 3)] * 2  # the validation probe, then the cell
+    assert r.table.loc[0, "knob_a"] == "on" and r.table.loc[0, "knob_b"] == 3
 
 
 def test_icdab_record_is_run_icdab_on_the_seeded_swarm():
@@ -513,6 +514,36 @@ def test_objects_with_a_config_reach_the_workers_and_are_keyed_by_it(tmp_path):
     assert again.reused == 3
     with pytest.raises(InputError, match="no config"):
         run_grid(task, {"fn": [lambda x: x]}, seeds=[0], workers=1)
+
+
+def kind_task(params, seed):
+    return {"kind": type(params["fn"]).__name__}
+
+
+def test_two_classes_with_the_same_settings_are_two_cells(tmp_path):
+    class Plain:
+        def config(self):
+            return {}
+
+    class Named(Plain):
+        name = "named"
+
+    task = Task("kind", kind_task, {"fn": None})
+    first = run_grid(task, {"fn": [Plain()]}, seeds=[0], workers=1, store=tmp_path / "s")
+    other = run_grid(task, {"fn": [Named()]}, seeds=[0], workers=1, store=tmp_path / "s")
+    assert (other.computed, other.reused) == (1, 0)  # not mistaken for the Plain cell
+    assert (first.table.loc[0, "fn"], other.table.loc[0, "fn"]) == ("Plain", "named")
+    assert list(other.table["kind"]) == ["Named"]
+
+
+def test_the_studys_strategy_objects_are_grid_values():
+    from uavstudy.icdab.strategies import AwayFromOther, get_direction
+
+    r = run_grid("icdab", {**FAST_ICDAB, "direction": ["away", AwayFromOther()]}, seeds=[1],
+                 workers=1)
+    assert list(r.table["direction"]) == ["away", "away"] and r.failed == 0
+    assert r.table.loc[0, "n_manipulations"] == r.table.loc[1, "n_manipulations"]
+    assert isinstance(get_direction("away"), AwayFromOther)
 
 
 # --- the result and the command line ----------------------------------------------------------

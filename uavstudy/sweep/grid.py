@@ -2,10 +2,11 @@
 
 A grid value is a JSON value (null, true/false, a number, text, a list or an
 object) or an object with a ``config()`` method that returns a JSON-able dict
-identifying it (e.g. ``{"name": "softplus", "beta": 1.0}``). The key of a cell
-hashes the task name, the descriptions of all its parameters (defaults filled
-in), the seed and the package version, so that it names one computation and
-nothing else.
+of its settings (e.g. ``{"name": "softplus", "beta": 1.0}``); such an object is
+described by its class, its name and that dict. The key of a cell hashes the
+task name, the descriptions of all its parameters (defaults filled in), the
+seed and the package version, so that it names one computation and nothing
+else.
 """
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from .._checks import InputError
 __all__ = ["cell_key", "describe", "expand_grid", "label"]
 
 #: The tag of an object described by its ``config()``, so that it never hashes like a plain dict.
-CONFIG_TAG = "$config"
+OBJECT_TAG = "$object"
 
 _SEQUENCES = (list, tuple, range)
 
@@ -84,8 +85,11 @@ def describe(value, key: str = "value"):
     """The JSON description of a grid value, what its cell key hashes.
 
     JSON values describe themselves (numpy scalars become Python numbers,
-    tuples lists); an object with ``config()`` is ``{"$config": config()}``.
-    Anything else is refused with one line.
+    tuples lists). An object with ``config()`` is ``{"$object": its class
+    (module.qualname), "name": its name, "config": config()}``: two classes with
+    the same settings are two values. Its name is the ``name`` in its config,
+    else its ``name`` attribute, else its class's name. Anything else is refused
+    with one line.
 
     Examples
     --------
@@ -115,7 +119,14 @@ def describe(value, key: str = "value"):
         if not isinstance(desc, dict):
             raise InputError(f"{key}: {value!r}.config() must return a dict, got "
                              f"{type(desc).__name__}")
-        return {CONFIG_TAG: describe(desc, key)}
+        cls = type(value)
+        name = desc.get("name")
+        if not (isinstance(name, str) and name):
+            name = getattr(value, "name", None)
+        if not (isinstance(name, str) and name):
+            name = cls.__name__
+        return {OBJECT_TAG: f"{cls.__module__}.{cls.__qualname__}", "name": name,
+                "config": describe(desc, key)}
     raise InputError(f"{key} value {value!r} is not a JSON value (null, true/false, a number, "
                      f"text, a list or an object) and has no config() method")
 
@@ -123,18 +134,18 @@ def describe(value, key: str = "value"):
 def label(description):
     """What the table shows for a described value.
 
-    A scalar shows itself; an object with ``config()`` its ``name`` (or its
-    description as JSON); a list or an object its JSON text.
+    A scalar shows itself; an object with ``config()`` its name; a list or a
+    JSON object its JSON text.
 
     Examples
     --------
-    >>> label({"$config": {"name": "softplus", "beta": 1.0}}), label([1, 2])
-    ('softplus', '[1, 2]')
+    >>> label({"$object": "mymodule.Softplus", "name": "softplus", "config": {"beta": 1.0}})
+    'softplus'
+    >>> label([1, 2])
+    '[1, 2]'
     """
-    if isinstance(description, dict) and set(description) == {CONFIG_TAG}:
-        conf = description[CONFIG_TAG]
-        name = conf.get("name")
-        return name if isinstance(name, str) else _canonical(conf, sort=True, compact=False)
+    if isinstance(description, dict) and set(description) == {OBJECT_TAG, "name", "config"}:
+        return description["name"]
     if isinstance(description, (list, dict)):
         return _canonical(description, sort=False, compact=False)
     return description

@@ -8,7 +8,7 @@ and both let those functions check every parameter before any cell runs.
 ``"icdab"``
     One ICDAB run (paper section 3.3, chapter 4) on a generated swarm: the
     seed is the swarm's. Keys: ``n_uavs``, ``generator`` and every keyword of
-    ``run_icdab``.
+    ``run_icdab`` but those of the data (``times``: the swarm has its clock).
 ``"train"``
     One network of chapter 2 (paper section 4.1): the seed is the training
     seed (division and initial weights). Keys: ``axis``, ``activation``,
@@ -125,10 +125,14 @@ def _swarm_defaults() -> dict:
     return {k: params[k].default for k in _SWARM_KEYS}
 
 
+#: Parameters of run_icdab that describe the data, which the task generates: not grid keys.
+_ICDAB_DATA_PARAMS = ("times",)
+
+
 def _icdab_keys() -> dict:
     from ..icdab.pipeline import run_icdab
 
-    return {**_swarm_defaults(), **signature_keys(run_icdab)}
+    return {**_swarm_defaults(), **signature_keys(run_icdab, skip=_ICDAB_DATA_PARAMS)}
 
 
 @functools.lru_cache(maxsize=1)
