@@ -184,6 +184,8 @@ def test_icdab_record_is_run_icdab_on_the_seeded_swarm():
         assert row["n_batches"] == ref.batches.n_batches
         assert row["largest_batch"] == max(len(b) for b in ref.batches.batches)
         assert row["baseline_n_batches"] == ref.baseline.n_batches
+        assert row["n_listed_uavs"] == len(ref.avoidance.batching_list)
+        assert row["n_batched_uavs"] == len(ref.batching_list) >= row["n_listed_uavs"]
         assert row["delay_s"] == ref.schedule.delta
         assert row["safe"] == ref.schedule.safe
         assert row["path_increase_max_m"] == pytest.approx(inc.max(), rel=0, abs=0)
@@ -651,3 +653,15 @@ def test_dask_is_imported_only_when_asked_for():
                          timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+def test_the_json_reference_lists_exactly_the_sweep_keys(tmp_path, capsys):
+    import re
+
+    page = (REPO / "book" / "json_records.md").read_text(encoding="utf-8")
+    section = page.split("## `uavstudy sweep --json`", 1)[1].split("\n## ", 1)[0]
+    documented = set(re.findall(r"^\| `([^`]+)` \|", section, flags=re.M))
+    assert main(["sweep", "icdab", "--seeds", "0", "--grid", "n_uavs=30", "--grid",
+                 "verify=false", "--workers", "1", "--out-dir", str(tmp_path / "s"),
+                 "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)) == documented

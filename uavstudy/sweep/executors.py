@@ -28,7 +28,7 @@ import signal
 import sys
 import time
 from concurrent.futures.process import BrokenProcessPool
-from typing import NamedTuple
+from typing import Any, Callable, Iterable, Iterator, NamedTuple
 
 from .._checks import InputError
 
@@ -60,6 +60,10 @@ class Outcome(NamedTuple):
     wall_time_s: float
 
 
+#: ``on_done(index, outcome)``: called in this process as each cell finishes.
+OnDone = Callable[[int, Outcome], None]
+
+
 def default_workers() -> int:
     """The processes a local pool uses: the CPUs this process may run on."""
     try:
@@ -75,7 +79,7 @@ def one_line(exc: BaseException) -> str:
     return line if len(line) <= _MAX_ERROR else line[:_MAX_ERROR - 3] + "..."
 
 
-def run_cell(function, params: dict, seed: int) -> Outcome:
+def run_cell(function: Callable[[dict, int], dict], params: dict, seed: int) -> Outcome:
     """Run one cell; a task that raises gives its one-line error instead of a record."""
     started = time.perf_counter()
     try:
@@ -102,7 +106,7 @@ def _flat_record(record, params) -> dict:
     return out
 
 
-def _plain(key, v):
+def _plain(key: str, v: Any) -> Any:
     if v is None or isinstance(v, (bool, str)):
         return v
     if type(v).__module__ == "numpy" and hasattr(v, "item") and getattr(v, "ndim", 1) == 0:
@@ -123,7 +127,7 @@ def failed(error: str) -> Outcome:
 
 
 # --- in this process --------------------------------------------------------------------------
-def run_in_process(calls, on_done) -> None:
+def run_in_process(calls: Iterable[tuple], on_done: OnDone) -> None:
     """Run every cell here, one after the other (a worker that dies takes this process with it)."""
     for index, function, params, seed in calls:
         on_done(index, run_cell(function, params, seed))
@@ -135,7 +139,7 @@ _INHERITED: dict = {}
 _RUN_IDS = itertools.count()
 
 
-def pool_context():
+def pool_context() -> mp.context.BaseContext:
     """The start method of the local pool: ``fork`` where the platform has it, else ``spawn``."""
     methods = mp.get_all_start_methods()
     return mp.get_context("fork" if "fork" in methods and sys.platform != "darwin" else "spawn")
@@ -157,7 +161,7 @@ def _inherited_call(run_id: int, index: int) -> Outcome:
     return run_cell(function, params, seed)
 
 
-def run_local_pool(calls, workers: int, retries: int, on_done) -> None:
+def run_local_pool(calls: Iterable[tuple], workers: int, retries: int, on_done: OnDone) -> None:
     """Run the cells in ``workers`` processes, and again where a worker died.
 
     At most ``workers`` cells are in flight, one per process. A process that
@@ -261,7 +265,7 @@ def _close_pool(pool, kill: bool) -> None:
 
 
 # --- any concurrent.futures executor ----------------------------------------------------------
-def run_executor(executor, calls, on_done) -> None:
+def run_executor(executor: cf.Executor, calls: Iterable[tuple], on_done: OnDone) -> None:
     """Run the cells on a ``concurrent.futures.Executor`` (its workers must unpickle them)."""
     futures = {executor.submit(run_cell, function, params, seed): index
                for index, function, params, seed in calls}
@@ -278,12 +282,12 @@ def run_executor(executor, calls, on_done) -> None:
 
 
 # --- Dask -------------------------------------------------------------------------------------
-def is_dask_client(obj) -> bool:
+def is_dask_client(obj: Any) -> bool:
     """True for a ``dask.distributed.Client`` (without importing Dask)."""
     return type(obj).__module__.startswith("distributed") and hasattr(obj, "scheduler_info")
 
 
-def _distributed():
+def _distributed() -> Any:
     try:
         import distributed
     except ImportError:
@@ -292,7 +296,8 @@ def _distributed():
     return distributed
 
 
-def run_dask(client, calls, keys, retries: int, on_done) -> None:
+def run_dask(client: Any, calls: Iterable[tuple], keys: dict, retries: int,
+             on_done: OnDone) -> None:
     """Run the cells on a Dask cluster; ``keys[index]`` names each cell's task there.
 
     Dask runs a lost worker's tasks again on the others (up to the
@@ -321,7 +326,7 @@ def run_dask(client, calls, keys, retries: int, on_done) -> None:
 
 @contextlib.contextmanager
 def dask_client(scheduler: str, workers: int | None = None, timeout: float = CONNECT_TIMEOUT_S,
-                retries: int = 2, log=None):
+                retries: int = 2, log: Callable[[str], Any] | None = None) -> Iterator[Any]:
     """A Dask client on ``scheduler``: ``'local'`` (a new LocalCluster) or an address.
 
     ``'local'`` starts ``workers`` processes of one thread each, on this

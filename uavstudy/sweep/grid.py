@@ -15,6 +15,7 @@ import itertools
 import json
 import math
 import numbers
+from typing import Any
 
 from .._checks import InputError
 
@@ -26,7 +27,7 @@ OBJECT_TAG = "$object"
 _SEQUENCES = (list, tuple, range)
 
 
-def expand_grid(grid) -> list:
+def expand_grid(grid: dict | list | None) -> list:
     """The grid's parameter combinations, in order.
 
     Parameters
@@ -81,7 +82,7 @@ def _values(values) -> list:
     return [values]
 
 
-def describe(value, key: str = "value"):
+def describe(value: Any, key: str = "value") -> Any:
     """The JSON description of a grid value, what its cell key hashes.
 
     JSON values describe themselves (numpy scalars become Python numbers,
@@ -131,7 +132,7 @@ def describe(value, key: str = "value"):
                      f"text, a list or an object) and has no config() method")
 
 
-def label(description):
+def label(description: Any) -> Any:
     """What the table shows for a described value.
 
     A scalar shows itself; an object with ``config()`` its name; a list or a

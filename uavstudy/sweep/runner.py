@@ -12,16 +12,21 @@ laptop or a cluster.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import os
 import sys
 import uuid
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Callable
 
 from .._checks import InputError, positive_int, real, seed_list
 from .._display import SummaryDisplay
 from . import executors as ex
 from .grid import cell_key, describe, expand_grid, label
 from .store import Store
-from .tasks import get_task
+from .tasks import Task, get_task
+
+if TYPE_CHECKING:  # pandas is imported when a table is built
+    import pandas as pd
 
 __all__ = ["SweepResult", "run_grid"]
 
@@ -51,18 +56,18 @@ class SweepResult(SummaryDisplay):
     """
 
     task: str
-    table: object
+    table: pd.DataFrame
     cells: int
     computed: int
     reused: int
     failed: int
     path: str | None = None
 
-    def to_frame(self):
+    def to_frame(self) -> pd.DataFrame:
         """The table (a copy)."""
         return self.table.copy()
 
-    def failures(self):
+    def failures(self) -> pd.DataFrame:
         """The rows of the failed cells."""
         return self.table[self.table["error"].notna()]
 
@@ -76,8 +81,10 @@ class SweepResult(SummaryDisplay):
                 ("reused", self.reused), ("failed", self.failed), ("path", self.path)]
 
 
-def run_grid(task, grid=None, seeds=(0,), *, executor=None, scheduler: str | None = None,
-             workers: int | None = None, store=None, progress=False, retries: int = 2,
+def run_grid(task: str | Task, grid: dict | list | None = None, seeds: Any = (0,), *,
+             executor: Any = None, scheduler: str | None = None, workers: int | None = None,
+             store: str | os.PathLike | None = None,
+             progress: bool | Callable[[int, int], Any] = False, retries: int = 2,
              timeout: float = ex.CONNECT_TIMEOUT_S) -> SweepResult:
     """Run ``task`` on every cell of ``grid`` x ``seeds`` and gather one table.
 
@@ -236,7 +243,8 @@ def _run(mode, calls, workers, executor, scheduler, retries, timeout, on_done, n
             ex.run_dask(client, calls, names, retries, on_done)
 
 
-def _table(params, described, cells, outcomes, version):
+def _table(params: list, described: list, cells: list, outcomes: list,
+           version: str) -> pd.DataFrame:
     """One row per cell in grid order then seed order; columns in a fixed order."""
     import pandas as pd
 

@@ -184,9 +184,11 @@ def icdab_record(result) -> dict:
     Detection (before avoidance, all UAVs taking off together): ``n_pairs``,
     ``n_colliding_uavs``, ``n_events`` and the authors' ``list_count``.
     Avoidance: ``converged``, ``n_manipulations`` (the tracking array's sum),
-    ``n_uavs_manipulated``, ``n_listed`` (UAVs on the batching list that was
-    batched) and ``n_remaining_pairs``. Batching: ``n_batches``,
-    ``largest_batch`` and the standard baseline's ``baseline_n_batches`` and
+    ``n_uavs_manipulated``, ``n_listed_uavs`` (on the avoidance's batching
+    list) and ``n_remaining_pairs``. Batching: ``n_batches``,
+    ``largest_batch``, ``n_batched_uavs`` (the list batched: the avoidance's,
+    plus every UAV still in a collision where avoidance did not converge) and
+    the standard baseline's ``baseline_n_batches`` and
     ``baseline_largest_batch``. Schedule, when verified (else None):
     ``delay_s``, ``takeoff_makespan_s``, ``mission_makespan_s`` and ``safe``
     (zero collisions at the samples of the whole schedule). Path-length
@@ -207,10 +209,11 @@ def icdab_record(result) -> dict:
         "converged": bool(av.converged),
         "n_manipulations": int(av.total_manipulations),
         "n_uavs_manipulated": int(np.count_nonzero(av.manipulations)),
-        "n_listed": len(result.batching_list),
+        "n_listed_uavs": len(result.avoidance.batching_list),
         "n_remaining_pairs": int(av.remaining.n_pairs),
         "n_batches": int(result.batches.n_batches),
         "largest_batch": int(result.batches.largest),
+        "n_batched_uavs": len(result.batching_list),
         "baseline_n_batches": int(result.baseline.n_batches),
         "baseline_largest_batch": int(result.baseline.largest),
         "delay_s": None,

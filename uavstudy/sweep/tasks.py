@@ -109,7 +109,8 @@ class Task:
 _TASKS: dict = {}
 
 
-def register_task(task, function: Callable | None = None, *, keys: Mapping | None = None,
+def register_task(task: Task | str, function: Callable | None = None, *,
+                  keys: Mapping | None = None,
                   validate: Callable | None = None, description: str = "",
                   replace: bool = False) -> Task:
     """Make a task known by name to :func:`uavstudy.sweep.run_grid` and ``uavstudy sweep``.
@@ -165,7 +166,7 @@ def task_names() -> tuple:
     return tuple(_builtins())
 
 
-def get_task(task) -> Task:
+def get_task(task: str | Task) -> Task:
     """A :class:`Task` from a registered name or a Task (checked)."""
     if isinstance(task, Task):
         _check_task(task)
