@@ -95,12 +95,15 @@ def icdab_grid(dask: bool) -> None:
     ref = pool.table.drop(columns=["wall_time_s"])
 
     print("\n40-cell ICDAB grid: seeds 0:20 x safe_distance 0.5, 2.3, 500 UAVs, verified")
-    print("  (CPUs used = CPU seconds / seconds: what the machine gave, at most 2 here)")
-    print("                                         seconds   speed-up   CPU s   CPUs used")
+    print("  (CPUs used = CPU seconds / seconds: what the machine gave, at most 2 here;")
+    print("   in flight = the cells' wall times added up / seconds: cells running at once)")
+    print("                                         seconds   speed-up   CPU s   CPUs used"
+          "   in flight")
     print(f"  cells one after the other (baseline) {direct:9.2f}    1.00   {direct_cpu:9.1f}"
-          f"   {direct_cpu / direct:5.2f}")
+          f"   {direct_cpu / direct:5.2f}       1.00")
     print(f"  local pool, 2 workers                {t_pool:9.2f}    {direct / t_pool:.2f}"
-          f"   {pool_cpu:9.1f}   {pool_cpu / t_pool:5.2f}   target >= 1.6x: "
+          f"   {pool_cpu:9.1f}   {pool_cpu / t_pool:5.2f}       "
+          f"{pool.table['wall_time_s'].sum() / t_pool:.2f}   target >= 1.6x: "
           f"{verdict(direct / t_pool >= 1.6)}")
     if not dask:
         return
@@ -119,7 +122,8 @@ def icdab_grid(dask: bool) -> None:
     dask_cpu = sum(after.values()) - sum(before.values())
     assert on_dask.table.drop(columns=["wall_time_s"]).equals(ref), "Dask table differs"
     print(f"  localhost Dask cluster, 2 workers    {t_dask:9.2f}    {direct / t_dask:.2f}"
-          f"   {dask_cpu:9.1f}   {dask_cpu / t_dask:5.2f}   (start {up:.1f} s, not counted;"
+          f"   {dask_cpu:9.1f}   {dask_cpu / t_dask:5.2f}       "
+          f"{on_dask.table['wall_time_s'].sum() / t_dask:.2f}   (start {up:.1f} s, not counted;"
           f" CPU of the workers only)")
 
 
