@@ -50,12 +50,13 @@ def free_port() -> int:
 def book_commands(prefix: str) -> list:
     """The lines of the book's bash blocks that start with ``prefix``."""
     found, inside = [], False
-    for line in BOOK.read_text().splitlines():
+    text = BOOK.read_text().replace("\\\n", " ")  # a command continued over lines is one
+    for line in text.splitlines():
         if line.startswith("```"):
             inside = (not inside) and line.strip() == "```bash"
             continue
         if inside and line.startswith(prefix):
-            found.append(line.strip())
+            found.append(" ".join(line.split()))
     return found
 
 
