@@ -5,6 +5,7 @@ parts:
   - caption: Preamble
     chapters:
       - file: book/run_it_yourself
+      - file: book/cluster
   - caption: What the study finds
     chapters:
       # the verdicts come first (issue 10): every claim of the paper beside our number
@@ -29,6 +30,7 @@ parts:
           - file: book/api/data
           - file: book/api/prediction
           - file: book/api/icdab
+          - file: book/api/sweep
           - file: book/api/paper
           - file: book/api/reproduction
           - file: book/api/book
