@@ -26,6 +26,7 @@ dependencies:
   - numpydoc>=1.8,<1.12
   - pytest>=8,<10
   - nbval>=0.11,<0.12
+  - scikit-learn>=1.6,<2
   - pip
   - pip:
       # not on conda-forge: MathJax served from the build, and the browser driver
