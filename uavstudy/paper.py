@@ -1,4 +1,4 @@
-"""The numbers the paper reports, as data, for side-by-side tables (SPEC section 6).
+"""The numbers the paper reports, as data, for side-by-side tables (:ref:`methods-paper-numbers`).
 
 Raj, Ahuja and Busnel (2024), *AI Algorithm for Predicting and Optimizing
 Trajectory of UAV Swarm*, arXiv 2405.11722. Nothing here is computed: these

@@ -1,7 +1,7 @@
 """Chapter 3's experiments: what to compare when AdaptoSwelliGauss is taken apart.
 
 Paper, sections 3.2 (the function, its parts, its claimed properties) and 4.1
-(its hyperparameters); SPEC section 2. Every experiment runs on the one grid,
+(its hyperparameters); :ref:`methods-ags-definition`. Every experiment runs on the one grid,
 :func:`uavstudy.prediction.run_grid`; this module says what goes into it:
 
 * :data:`ABLATION_PARTS` and :func:`ablation_parts`: each part alone, the
@@ -35,7 +35,7 @@ __all__ = ["ABLATION_PARTS", "CODED_VARIANTS", "ablation_parts", "hyperparameter
 ABLATION_PARTS = ("swish", "elliott", "elliott_gauss", "adaptoswelligauss",
                   "adaptoswelligauss_continuous")
 
-#: The authors' coded variants (SPEC section 2), after the paper's formula.
+#: The authors' coded variants (:ref:`methods-ags-as-coded`), after the paper's formula.
 CODED_VARIANTS = tuple(ADAPTOSWELLIGAUSS_VARIANTS)
 
 
@@ -112,7 +112,7 @@ def hyperparameter_sweeps(trajectories: Trajectories, grids: Mapping[str, Iterab
 def noise_free_flight(flight: Trajectories) -> TrajectorySet:
     """The routes of a ``flight`` set flown again without wind gusts and sensor noise.
 
-    SPEC section 1: the ``flight`` positions carry the gusts and the sensor
+    :ref:`methods-data-flight`: the ``flight`` positions carry the gusts and the sensor
     noise on top of what the waypoints determine; this is that deterministic
     part, the clean reference of the noise experiment
     (``run_grid(flight, reference=noise_free_flight(flight))``). Regenerated

@@ -1,7 +1,7 @@
 """Hidden-layer activation functions, their derivatives, and the registry of names.
 
 Paper, sections 3.1 (the standard activations) and 3.2 (AdaptoSwelliGauss);
-SPEC section 2. This module holds every activation the study trains:
+:ref:`methods-prediction-activations`. This module holds every activation the study trains:
 
 * the paper's eight (:data:`PAPER_ACTIVATIONS`, the order of Tables 5-7);
 * the parts of AdaptoSwelliGauss for the ablation of chapter 3:
@@ -48,7 +48,7 @@ AdaptoSwelliGauss is discontinuous at ``x = alpha`` (the swish branch gives
 hyperparameters): its derivative is defined piecewise, branch by branch, and
 the jump is ignored, as a Jacobian-based trainer must. The authors' MATLAB
 file ``AdaptoSwelliGauss.m`` differs from the paper in three ways, each
-available as an option and together as named variants (SPEC section 2):
+available as an option and together as named variants (:ref:`methods-ags-as-coded`):
 
 * ``threshold="median"``: switch at ``median(median(n))`` (MATLAB: the median
   over samples of each sample's median over neurons) instead of ``alpha``;
@@ -456,7 +456,7 @@ class AdaptoSwelliGauss(Activation):
 
     ``swish(x)`` if ``x <= alpha``, else
     ``elliott(x) * scale * exp(-(x - shift)^2 / 2)``, where
-    ``swish(x) = x * sigmoid(beta x)`` (SPEC section 2; the Gaussian's form is
+    ``swish(x) = x * sigmoid(beta x)`` (:ref:`methods-ags-definition`; the Gaussian's form is
     the authors' ``AdaptoSwelliGauss.m``).
 
     The function jumps at ``alpha`` (the branches do not meet) and tends to 0
@@ -652,7 +652,8 @@ class ContinuousAdaptoSwelliGauss(Activation):
         return np.where(x <= self.alpha, _swish_derivative(x, self.beta), upper)
 
 
-#: Named AdaptoSwelliGauss variants for the ablation (SPEC section 2): the authors' code.
+#: Named AdaptoSwelliGauss variants of the ablation, the authors' code
+#: (:ref:`methods-ags-as-coded`).
 ADAPTOSWELLIGAUSS_VARIANTS: dict[str, dict[str, Any]] = {
     "adaptoswelligauss": {},
     "adaptoswelligauss_median": {"threshold": "median"},

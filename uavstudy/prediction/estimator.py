@@ -1,6 +1,6 @@
 """``FitnetRegressor``: the paper's network as a scikit-learn estimator.
 
-SPEC section 2: MATLAB ``fitnet`` with one hidden layer, trained by
+:ref:`methods-prediction-processing`: MATLAB ``fitnet`` with one hidden layer, trained by
 ``trainlm``'s Levenberg-Marquardt (:func:`uavstudy.prediction.fitnet`,
 :func:`uavstudy.prediction.train_lm`), behind scikit-learn's estimator
 conventions: hyperparameters in ``__init__``, ``fit(X, y)`` returning the

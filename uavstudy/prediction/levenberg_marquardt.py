@@ -1,7 +1,7 @@
 """MATLAB ``trainlm``: Levenberg-Marquardt training with the exact step, fast.
 
 Paper, section 3 ("we employ the Levenberg-Marquardt backpropagation
-algorithm", 1000 epochs); SPEC section 2; Marquardt (1963), Hagan and Menhaj
+algorithm", 1000 epochs); :ref:`methods-prediction-trainlm`; Marquardt (1963), Hagan and Menhaj
 (1994). The step over all weights and biases ``X`` is the exact one,
 
     dX = -(J'J + mu I)^-1 J'e,

@@ -1,7 +1,7 @@
 """Shape measures of an activation: the paper's claims about AdaptoSwelliGauss, by computation.
 
 Paper, section 3.2 ("unbounded above and bounded below ... smooth ...
-non-monotonic"); SPEC section 2. Chapter 3 checks each claim with these:
+non-monotonic"); :ref:`methods-ags-definition`. Chapter 3 checks each claim with these:
 
 * :func:`branch_jump`: the jump of the value and of the derivative at a point;
 * :func:`shape_properties`: largest and smallest values on a grid, the values

@@ -1,7 +1,7 @@
 """Tables over seeds: median and spread per activation, the paper beside us, the ranking.
 
-Paper, Tables 5-7; SPEC section 2 ("each (axis, activation) cell over several
-seeds, with median and spread"). Everything here reads the tidy tables of
+Paper, Tables 5-7; each cell over several seeds, with median and spread
+(:ref:`methods-prediction-baselines`). Everything here reads the tidy tables of
 :func:`uavstudy.prediction.run_grid`.
 """
 from __future__ import annotations
