@@ -40,7 +40,8 @@ def test_train_json_on_every_format(capsys, data_files, fmt):
     assert rec["n_epochs"] <= 5
     assert (rec["n_train_uavs"], rec["n_val_uavs"], rec["n_test_uavs"]) == (20, 5, 5)
     assert rec["test_rmse_m"] == pytest.approx(np.sqrt(rec["test_mse_m2"]))
-    assert rec["n_test_terms"] == 5 * 201 and rec["n_mape_left_out"] == 5  # z(0) = 0
+    # z(0) = 0, and z(200) is rounding residue below the 1e-9 m tolerance
+    assert rec["n_test_terms"] == 5 * 201 and rec["n_mape_left_out"] == 2 * 5
     assert rec["activation_config"] == {"name": "tanh"} and rec["out"] is None
 
 

@@ -1,4 +1,4 @@
-"""The five metrics of the paper's Table 4 against explicit loops, and the zero rule."""
+"""The five metrics of the paper's Table 4 against explicit loops, and the near-zero rule."""
 import math
 
 import numpy as np
@@ -8,15 +8,20 @@ from uavstudy import InputError
 from uavstudy.prediction.metrics import METRICS, regression_metrics
 
 
-def _loops(y, p):
+def _loops(y, p, tol=1e-9):
     n = len(y)
     mse = sum((a - b) ** 2 for a, b in zip(y, p)) / n
     mae = sum(abs(a - b) for a, b in zip(y, p)) / n
-    ape = [abs(a - b) / abs(a) for a, b in zip(y, p) if a != 0]
-    sape = [2 * abs(a - b) / (abs(a) + abs(b)) for a, b in zip(y, p) if abs(a) + abs(b) != 0]
+    def kept(a):  # a target that counts as zero leaves MAPE and SMAPE
+        return abs(a) >= tol if tol > 0 else a != 0
+
+    ape = [abs(a - b) / abs(a) for a, b in zip(y, p) if kept(a)]
+    sape = [2 * abs(a - b) / (abs(a) + abs(b)) for a, b in zip(y, p) if kept(a)]
+    literal = [2 * abs(a - b) / (abs(a) + abs(b)) for a, b in zip(y, p) if abs(a) + abs(b) != 0]
     return {"mse": mse, "rmse": math.sqrt(mse), "mae": mae, "mape": 100 * sum(ape) / len(ape),
-            "smape": 100 * sum(sape) / len(sape), "mape_left_out": n - len(ape),
-            "smape_left_out": n - len(sape)}
+            "smape": 100 * sum(sape) / len(sape),
+            "smape_with_near_zero": 100 * sum(literal) / len(literal),
+            "mape_left_out": n - len(ape), "smape_left_out": n - len(sape)}
 
 
 def test_metrics_match_explicit_loops(rng):
@@ -24,13 +29,42 @@ def test_metrics_match_explicit_loops(rng):
     y[:, 0] = 0.0  # take-off altitude
     p = y + rng.normal(scale=0.3, size=y.shape)
     p[:3, 0] = 0.0  # three exact zeros predicted: 0/0 in SMAPE
+    y[:, -1] = rng.uniform(-1e-12, 1e-12, size=7)  # landing: rounding residue
+    y[0, 5] = 5e-10  # one more target below the tolerance
     got = regression_metrics(y, p)
     ref = _loops(y.ravel().tolist(), p.ravel().tolist())
-    for k in METRICS:
+    for k in (*METRICS, "smape_with_near_zero"):
         assert got[k] == pytest.approx(ref[k], rel=1e-12)
-    assert got["mape_left_out"] == ref["mape_left_out"] == 7
-    assert got["smape_left_out"] == ref["smape_left_out"] == 3
+    assert got["mape_left_out"] == ref["mape_left_out"] == 15  # 7 zeros, 7 residues, 1 more
+    assert got["smape_left_out"] == ref["smape_left_out"] == 15
     assert got["n"] == y.size
+    # the residue terms are each worth about 200 %: the literal formula is far larger
+    assert got["smape_with_near_zero"] > 3 * got["smape"]
+
+
+def test_zero_tolerance_zero_leaves_out_exact_zeros_only(rng):
+    y = rng.uniform(1, 50, size=(5, 9))
+    y[:, 0] = 0.0
+    y[:, -1] = 1e-12
+    p = y + rng.normal(scale=0.1, size=y.shape)
+    p[:2, 0] = 0.0
+    got = regression_metrics(y, p, zero_tolerance=0.0)
+    ref = _loops(y.ravel().tolist(), p.ravel().tolist(), tol=0.0)
+    for k in (*METRICS, "smape_with_near_zero"):
+        assert got[k] == pytest.approx(ref[k], rel=1e-12)
+    assert (got["mape_left_out"], got["smape_left_out"]) == (5, 5)  # the exact zeros only
+
+
+def test_one_rounding_level_target_makes_the_literal_smape():
+    # 200 samples predicted to 1e-9 of their size, and one landing residue predicted as 1e-6 m
+    y = np.concatenate([np.linspace(1, 40, 200), [1.3e-12]])
+    p = np.concatenate([y[:200] * (1 + 1e-9), [1e-6]])
+    m = regression_metrics(y, p)
+    assert m["smape"] == pytest.approx(1e-7, rel=1e-3)  # 1e-9 relative, in per cent
+    assert m["smape_with_near_zero"] == pytest.approx(200 / 201, rel=1e-3)
+    assert m["smape_left_out"] == 1
+    with pytest.raises(InputError, match="zero_tolerance"):
+        regression_metrics(y, p, zero_tolerance=-1.0)
 
 
 def test_perfect_prediction():

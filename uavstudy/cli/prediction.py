@@ -88,7 +88,8 @@ def register(sub: Any) -> None:
                     "destination; 201 linear outputs) with MATLAB trainlm's Levenberg-Marquardt "
                     "and defaults, on a seeded 70/15/15 dividerand split, and report MSE, RMSE, "
                     "MAE, MAPE and SMAPE on the test UAVs, in metres (paper, section 4.1). "
-                    "MAPE and SMAPE leave out terms whose denominator is 0. --out keeps the "
+                    "MAPE and SMAPE leave out targets below 1e-9 m (zero up to rounding) and "
+                    "count them; SMAPE with those terms is reported beside. --out keeps the "
                     "trained network (uavstudy.prediction.Network.load reads it).")
     common(p)
     p.add_argument("--axis", required=True, choices=("x", "y", "z"), help="the axis to predict")
@@ -215,9 +216,9 @@ def _train(args: argparse.Namespace) -> int:
     print(f"  test RMSE  {m['rmse']:.3e} m")
     print(f"  test MAE   {m['mae']:.3e} m")
     print(f"  test MAPE  {m['mape']:.4g} %  ({m['mape_left_out']} of {m['n']} terms left out: "
-          "target 0)")
+          "|target| < 1e-9 m)")
     print(f"  test SMAPE {m['smape']:.4g} %  ({m['smape_left_out']} of {m['n']} terms left "
-          "out: 0/0)")
+          f"out; {m['smape_with_near_zero']:.4g} % with them)")
     if out is not None:
         print(f"  network written to {out}")
     return 0
