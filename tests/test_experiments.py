@@ -12,7 +12,8 @@ from uavstudy.data import generate_swarm
 from uavstudy.paper import activation_table
 from uavstudy.prediction import (NOISE_COLUMNS, RESULT_COLUMNS, aggregate_over_seeds,
                                  format_summary, linear_baseline, noise_table, prediction_cell,
-                                 ranking, run_grid, summary_table, tidy_rows, train_axis)
+                                 ranking, run_grid, run_grids, summary_table, tidy_rows,
+                                 train_axis)
 from uavstudy.prediction.metrics import regression_metrics
 from uavstudy.prediction.network import prediction_problem
 
@@ -131,17 +132,82 @@ def test_grid_does_not_depend_on_workers_or_executor(swarm, grid):
 
 
 def test_the_grid_is_made_of_pure_cells(swarm, grid):
-    # Each cell is prediction_cell(params, seed) -> one flat record, as a sweep runner calls it.
-    params = {"data": swarm, "axis": "z", "activation": "swish", "hidden": 3, "epochs": 8,
-              "dataset": "small"}
+    # Each cell is prediction_cell(params, seed) -> one flat record, as the grid runner calls it.
+    params = {"data": swarm, "axis": "z", "activation": "swish", "hidden": 3, "epochs": 8}
     record = prediction_cell(params, 1)
-    assert record == {**prediction_cell(params, 1), "seconds": record["seconds"]}
+    assert record == prediction_cell(params, 1)
     assert all(np.isscalar(v) for v in record.values())
-    rows = pd.DataFrame(tidy_rows(record))[list(RESULT_COLUMNS)]
+    rows = pd.DataFrame(tidy_rows(record, dataset="small", axis="z", activation="swish",
+                                  seed=1, seconds=0.0))[list(RESULT_COLUMNS)]
     expected = grid[(grid.activation == "swish") & (grid.seed == 1)].reset_index(drop=True)
     pd.testing.assert_frame_equal(rows.drop(columns="seconds"), expected.drop(columns="seconds"))
     baseline = prediction_cell({**params, "activation": "linear"}, 1)
-    assert baseline["activation"] == "linear" and baseline["test_mse"] < 1e-20
+    assert baseline["stop_reason"] == "least squares" and baseline["test_mse"] < 1e-20
+    # without noise, the clean test split is the test split
+    assert {k[len("test_clean_"):]: v for k, v in record.items() if k.startswith("test_clean_")} \
+        == {k[len("test_"):]: v for k, v in record.items()
+            if k.startswith("test_") and not k.startswith("test_clean_")}
+
+
+def test_a_cell_gives_the_same_record_through_the_chapters_and_the_sweep(swarm, tmp_path):
+    # prediction.run_grid and uavstudy.sweep.run_grid("train") run the same cell function.
+    from uavstudy.sweep import run_grid as sweep
+
+    path = swarm.save(tmp_path / "swarm.npz")
+    chapter = run_grid(path, axes=["x"], activations=["elliott_gauss"], seeds=[0, 2],
+                       hidden=3, epochs=6, noise=[0.05], baseline=False)
+    table = sweep("train", {"data": [str(path)], "axis": ["x"], "activation": ["elliott_gauss"],
+                            "hidden": [3], "epochs": [6], "noise": [0.05]},
+                  seeds=[0, 2], workers=1).table
+    for seed, row in zip((0, 2), table.itertuples()):
+        ours = chapter[chapter.seed == seed].set_index("split")
+        for split in ("train", "val", "test", "test_clean"):
+            for metric in ("mse", "smape", "smape_with_near_zero", "smape_left_out"):
+                assert ours.loc[split, metric] == getattr(row, f"{split}_{metric}")
+        assert ours.loc["test", "epochs"] == row.n_epochs
+
+
+def test_a_store_keeps_the_cells_and_a_rerun_reuses_them(swarm, tmp_path):
+    kw = dict(axes=["z"], activations=["tanh", "swish"], seeds=[0, 1], hidden=3, epochs=8)
+    store = tmp_path / "cells"
+    first = run_grid(swarm, store=store, **kw)
+    files = sorted((store / "cells").glob("*.json"))
+    assert len(files) == 3 * 2  # (two activations + the baseline) x two seeds
+    stamps = [f.stat().st_mtime_ns for f in files]
+    again = run_grid(swarm, store=store, **kw)
+    pd.testing.assert_frame_equal(first.drop(columns="seconds"), again.drop(columns="seconds"))
+    assert [f.stat().st_mtime_ns for f in sorted((store / "cells").glob("*.json"))] == stamps
+
+
+def test_several_grids_share_their_cells(swarm, tmp_path):
+    store = tmp_path / "cells"
+    common = dict(trajectories=swarm, axes=["z"], seeds=[0, 1], hidden=3, epochs=5)
+    out = run_grids({"a": dict(activations=["tanh", "swish"], **common),
+                     "b": dict(activations={"swish again": "swish"}, baseline=False, **common),
+                     "c": dict(activations=["swish"], baseline=False, **{**common, "hidden": 4})},
+                    store=store)
+    # tanh, swish, linear at hidden 3 and swish at hidden 4, two seeds each: 8 cells, not 10
+    assert len(list((store / "cells").glob("*.json"))) == 8
+    a, b = out["a"], out["b"]
+    assert set(b.activation) == {"swish again"}
+    pd.testing.assert_series_equal(a[a.activation == "swish"]["mse"].reset_index(drop=True),
+                                   b["mse"].reset_index(drop=True))
+    assert not np.array_equal(out["c"]["mse"].to_numpy(), b["mse"].to_numpy())
+
+
+def test_the_hidden_layer_can_start_from_rands(swarm):
+    a = train_axis(swarm, "x", "tanh", seed=0, hidden=3, epochs=1)
+    b = train_axis(swarm, "x", "tanh", seed=0, hidden=3, epochs=1, init="rands")
+    assert a.network.metadata["init"] == "initnw" and b.network.metadata["init"] == "rands"
+    assert not np.array_equal(a.network.W1, b.network.W1)
+    # the output layer is drawn the same way; rands draws the hidden layer uniformly in [-1, 1]
+    from uavstudy.prediction import fitnet
+
+    x, t = prediction_problem(swarm, "x")
+    net = fitnet(x, t, hidden=50, rng=0, init="rands")
+    assert np.abs(net.W1).max() <= 1 and np.abs(net.b1).max() <= 1
+    with pytest.raises(InputError, match="unknown init"):
+        fitnet(x, t, init="zeros")
 
 
 def test_the_grid_reads_a_path_and_caches_it(swarm, tmp_path):
@@ -246,7 +312,8 @@ def test_summary_medians_and_paper_columns(grid):
     ({"noise": []}, "at least one level"), ({"workers": 0}, "workers must be"),
     ({"inputs": "some"}, "unknown inputs"), ({"mu_maxx": 1.0}, "unknown trainlm parameter"),
     ({"max_fail": 0}, "max_fail must be"), ({"fit_scaling": "test"}, "unknown fit_scaling"),
-    ({"workers": 2, "executor": object()}, "not both"),
+    ({"workers": 2, "executor": object()}, "not two of them"),
+    ({"scheduler": ""}, "scheduler must be"), ({"init": "zeros"}, "unknown init"),
 ])
 def test_grid_refuses_bad_input_in_one_line(swarm, kwargs, message):
     with pytest.raises(InputError, match=message) as err:

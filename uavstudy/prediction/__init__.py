@@ -1,4 +1,4 @@
-"""Chapters 2-3: trajectory prediction with one-hidden-layer networks (SPEC section 2).
+"""Chapters 2-3: trajectory prediction with one-hidden-layer networks (:ref:`methods-prediction`).
 
 The modules, one concept each:
 
@@ -9,8 +9,9 @@ The modules, one concept each:
 * :mod:`~uavstudy.prediction.levenberg_marquardt`: MATLAB ``trainlm`` with the
   exact step, fast;
 * :mod:`~uavstudy.prediction.metrics`: the paper's five error measures;
-* :mod:`~uavstudy.prediction.experiments`: one training (:func:`train_axis`)
-  and the grid of trainings (:func:`run_grid`);
+* :mod:`~uavstudy.prediction.experiments`: one training (:func:`train_axis`),
+  the one cell of every grid (:func:`prediction_cell`) and the grids
+  (:func:`run_grid`, :func:`run_grids`), run by :func:`uavstudy.sweep.run_grid`;
 * :mod:`~uavstudy.prediction.summaries`: tables over seeds;
 * :mod:`~uavstudy.prediction.shape`: shape measures of an activation;
 * :mod:`~uavstudy.prediction.ablation_experiments`: chapter 3's comparisons;
@@ -33,13 +34,18 @@ from .activations import activation_names
 from .activations import get_activation
 from .activations import register_activation
 from .estimator import FitnetRegressor
+from .experiments import CELL_METRICS
 from .experiments import CLEAN_TEST
 from .experiments import NOISE_COLUMNS
 from .experiments import RESULT_COLUMNS
+from .experiments import InMemoryTrajectories
 from .experiments import TrainedRun
+from .experiments import cell_keys
+from .experiments import cell_record
 from .experiments import linear_baseline
 from .experiments import prediction_cell
 from .experiments import run_grid
+from .experiments import run_grids
 from .experiments import tidy_rows
 from .experiments import train_axis
 from .levenberg_marquardt import STOP_REASONS
@@ -51,7 +57,9 @@ from .levenberg_marquardt import lm_step
 from .levenberg_marquardt import train_lm
 from .levenberg_marquardt import training_memory
 from .metrics import METRICS
+from .metrics import ZERO_TOLERANCE_M
 from .metrics import regression_metrics
+from .network import INITS
 from .network import INPUT_MODES
 from .network import MapMinMax
 from .network import Network
@@ -78,10 +86,13 @@ __all__ = [
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "Activation",
     "ActivationLike",
+    "CELL_METRICS",
     "CLEAN_TEST",
     "CODED_VARIANTS",
     "FitnetRegressor",
+    "INITS",
     "INPUT_MODES",
+    "InMemoryTrajectories",
     "METRICS",
     "MapMinMax",
     "NOISE_COLUMNS",
@@ -92,6 +103,7 @@ __all__ = [
     "TRAINLM_DEFAULTS",
     "TrainedRun",
     "TrainingRecord",
+    "ZERO_TOLERANCE_M",
     "ablation_parts",
     "activation_from_config",
     "activation_names",
@@ -99,6 +111,8 @@ __all__ = [
     "as_prediction_set",
     "batch_dependence",
     "branch_jump",
+    "cell_keys",
+    "cell_record",
     "dense_lm_step",
     "derivative_error",
     "dividerand",
@@ -120,6 +134,7 @@ __all__ = [
     "regression_metrics",
     "removeconstantrows",
     "run_grid",
+    "run_grids",
     "shape_properties",
     "summary_table",
     "tidy_rows",

@@ -1,6 +1,6 @@
 """One training run and the grid of runs: chapter 2's comparison and chapter 3's ablation.
 
-Paper, section 4.1 and Tables 5-7; SPEC section 2. One run trains the network
+Paper, section 4.1 and Tables 5-7; :ref:`methods-prediction`. One run trains the network
 of one axis with one activation, from one seed: the seed fixes the division
 (``dividerand``, 70 / 15 / 15), the initial weights and the noise on the
 targets, as three independent streams, so every activation and every axis of
@@ -10,13 +10,15 @@ median and spread; a linear least-squares baseline on the same splits; and
 training on noisy targets, measured against clean ones (the paper's claim
 that AdaptoSwelliGauss "mitigates noisy data", chapter 3).
 
-There is one trainer, :func:`train_axis`, and one grid, :func:`run_grid`. The
-grid is a list of cells, each a call of the pure function
-:func:`prediction_cell` on ``(params, seed)`` that returns one flat record;
-an executor runs them (this process, a local process pool, or any
-``concurrent.futures.Executor``, such as a Dask client's
-``client.get_executor()``), and the records become a tidy table, one row per
-(dataset, axis, activation, seed, split).
+There is one trainer, :func:`train_axis`, and one cell, :func:`prediction_cell`:
+a pure function of ``(params, seed)`` that returns one flat record. It is the
+``"train"`` task of the grid runner :func:`uavstudy.sweep.run_grid`, so a cell
+gives the same record whether a chapter, ``uavstudy sweep train`` or a Dask
+cluster runs it. :func:`run_grid` (and :func:`run_grids`, several grids in one
+sweep, each cell computed once) lays out the cells of a comparison, runs them
+through that runner (this process, a local process pool, a Dask scheduler;
+with a ``store`` folder a rerun reuses the finished cells) and returns a tidy
+table, one row per (dataset, axis, activation, seed, split).
 """
 from __future__ import annotations
 
@@ -45,14 +47,19 @@ from .network import prediction_problem
 __all__ = [
     "AXES",
     "BASELINE",
+    "CELL_METRICS",
     "CLEAN_TEST",
     "NOISE_COLUMNS",
     "RESULT_COLUMNS",
     "SPLITS",
+    "InMemoryTrajectories",
     "TrainedRun",
+    "cell_keys",
+    "cell_record",
     "linear_baseline",
     "prediction_cell",
     "run_grid",
+    "run_grids",
     "seed_streams",
     "tidy_rows",
     "train_axis",
@@ -65,14 +72,15 @@ CLEAN_TEST = "test_clean"
 #: The least-squares baseline's label in the ``activation`` column.
 BASELINE = RESERVED_NAMES[0]
 
+#: What a cell records of each split: the five metrics, the literal SMAPE and the term counts.
+CELL_METRICS = (*METRICS, "smape_with_near_zero", "n", "mape_left_out", "smape_left_out")
 #: Columns of the tidy result tables, in order (chapter 2's record).
-RESULT_COLUMNS = ("dataset", "axis", "activation", "seed", "split", *METRICS, "n",
-                  "mape_left_out", "smape_left_out", "epochs", "best_epoch", "stop_reason",
-                  "seconds")
+RESULT_COLUMNS = ("dataset", "axis", "activation", "seed", "split", *CELL_METRICS, "epochs",
+                  "best_epoch", "stop_reason", "seconds")
 #: Columns of a grid with noise levels or a reference: those of chapter 2 plus the noise (m).
 NOISE_COLUMNS = (*RESULT_COLUMNS, "noise")
 
-_ROW_METRICS = (*METRICS, "n", "mape_left_out", "smape_left_out")
+_ROW_METRICS = CELL_METRICS
 _UNITS = {"mse": "m2", "rmse": "m", "mae": "m", "mape": "pct", "smape": "pct"}
 _RATIOS = (0.7, 0.15, 0.15)
 
@@ -148,6 +156,7 @@ class TrainedRun(SummaryDisplay):
         for name, m in self.metrics.items():
             out.update({f"{name}_{k}_{_UNITS[k]}": m[k] for k in METRICS})
         test = self.metrics["test"]
+        out["test_smape_with_near_zero_pct"] = test["smape_with_near_zero"]
         out.update({"n_test_terms": test["n"], "n_mape_left_out": test["mape_left_out"],
                     "n_smape_left_out": test["smape_left_out"], "n_epochs": self.record.epochs,
                     "best_epoch": self.record.best_epoch,
@@ -222,7 +231,7 @@ def train_axis(trajectories: Trajectories, axis: str, activation: ActivationLike
                hidden: int = 15,
                epochs: int = 1000, inputs: str = "axis", ratios: Sequence[float] = _RATIOS,
                fit_scaling: str = "train", error_units: str = "original",
-               **trainlm: Any) -> TrainedRun:
+               init: str = "initnw", **trainlm: Any) -> TrainedRun:
     """Train one axis's network as the paper does and measure it (section 4.1).
 
     Parameters
@@ -252,7 +261,7 @@ def train_axis(trajectories: Trajectories, axis: str, activation: ActivationLike
         The axis's three waypoint values, or all nine.
     ratios : (float, float, float)
         Train / validation / test ratios of ``dividerand``.
-    fit_scaling, error_units
+    fit_scaling, init, error_units
         See :func:`uavstudy.prediction.fitnet` and :func:`uavstudy.prediction.train_lm`.
     **trainlm
         Other ``trainlm`` parameters (``max_fail``, ``min_grad``, ``mu``, ...).
@@ -276,7 +285,7 @@ def train_axis(trajectories: Trajectories, axis: str, activation: ActivationLike
     axis, inputs, noise, x, t, ref, split, init_rng = _problem(
         trajectories, axis, inputs, seed, noise, reference, ratios)
     net = fitnet(x, t, hidden=hidden, activation=act, train_index=split[0], rng=init_rng,
-                 fit_scaling=fit_scaling)
+                 fit_scaling=fit_scaling, init=init)
     best, record = train_lm(net, x, t, split, epochs=epochs, error_units=error_units, **trainlm)
     best = dataclasses.replace(best, metadata={**best.metadata, "axis": axis, "inputs": inputs,
                                                "seed": int(seed), "noise": noise})
@@ -316,92 +325,214 @@ def linear_baseline(trajectories: Trajectories, axis: str, *, seed: int = 0, noi
             for name, m in metrics.items()]
 
 
-# --- the grid ----------------------------------------------------------------------------------
+# --- the cell -----------------------------------------------------------------------------------
+class InMemoryTrajectories:
+    """A trajectory set given as an object, described in a grid by the SHA-256 of its content.
+
+    A grid's cell key hashes its parameters (:func:`uavstudy.sweep.describe`);
+    a set held in memory (a generated swarm, chapter 3's noise-free flight) is
+    described by its ``config()``: the digest of its positions, waypoints and
+    times, so that two equal sets make one cell and a changed set another.
+
+    Examples
+    --------
+    >>> from uavstudy.data import generate_swarm
+    >>> a = InMemoryTrajectories(generate_swarm(5, seed=0))
+    >>> a.config() == InMemoryTrajectories(generate_swarm(5, seed=0)).config()
+    True
+    """
+
+    def __init__(self, trajectories: Trajectories) -> None:
+        import hashlib
+
+        self.trajectories = as_prediction_set(trajectories)
+        digest = hashlib.sha256()
+        for arr in (self.trajectories.positions, self.trajectories.waypoints,
+                    self.trajectories.times, self.trajectories.time_points):
+            a = np.ascontiguousarray(arr, dtype=float)
+            digest.update(str(a.shape).encode())
+            digest.update(a.tobytes())
+        self.sha256 = digest.hexdigest()
+        self.name = f"sha256:{self.sha256[:16]}"
+
+    def config(self) -> dict:
+        """What identifies the set: its content digest and its size."""
+        ts = self.trajectories
+        return {"name": self.name, "sha256": self.sha256, "n_uavs": int(ts.n_uavs),
+                "n_samples": int(ts.n_samples)}
+
+    def __repr__(self) -> str:
+        return f"InMemoryTrajectories({self.name}, n_uavs={self.trajectories.n_uavs})"
+
+
 @functools.lru_cache(maxsize=4)
 def _load_cached(path: str, mtime_ns: int, size: int) -> TrajectorySet:
     return as_prediction_set(path)
 
 
-def _data(value: Any, name: str) -> Any:
-    if value is None or not isinstance(value, (str, Path)):
+@functools.lru_cache(maxsize=2)
+def _generated(n_uavs: int, seed: int, generator: str) -> TrajectorySet:
+    from ..data.swarm import generate_swarm
+
+    return generate_swarm(n_uavs, seed=seed, generator=generator)
+
+
+def _data(value: Any, name: str, sha256: Optional[str] = None) -> Any:
+    """The trajectories a cell parameter names: a path (loaded once per process), a set."""
+    if value is None:
+        return None
+    if isinstance(value, InMemoryTrajectories):
+        return value.trajectories
+    if not isinstance(value, (str, Path)):
         return value
     p = Path(value).resolve()
     try:
         st = p.stat()
     except OSError:
         return as_prediction_set(value, name)  # the one-line "does not exist"
+    if sha256 is not None:
+        from .._io import sha256 as file_sha256
+
+        digest = file_sha256(p)
+        if digest != sha256:
+            raise ValueError(f"the data file {str(value)!r} here is not the one the grid was "
+                             f"checked with (sha256 {digest}, expected {sha256})")
     return _load_cached(str(p), st.st_mtime_ns, st.st_size)
+
+
+#: The parameters of a cell that say which data it trains on (the ``"train"`` task's keys).
+DATA_KEYS = ("data", "data_sha256", "n_uavs", "data_seed", "generator")
+_DATA_DEFAULTS = {"data": None, "data_sha256": None, "n_uavs": 500, "data_seed": 0,
+                  "generator": "minjerk"}
+
+
+def cell_keys() -> dict:
+    """The parameters of :func:`prediction_cell` and their defaults (the ``"train"`` task's keys).
+
+    ``axis`` (required) and ``activation`` (default ``'tanh'``; ``'linear'``:
+    the least-squares baseline), every keyword of :func:`train_axis` but ``seed``, every ``trainlm``
+    parameter, and the data: ``data`` (a path, or an
+    :class:`InMemoryTrajectories`) with its ``data_sha256``, or a generated
+    swarm (``n_uavs``, ``data_seed``, ``generator``; default the study's
+    500-UAV ``minjerk`` set).
+    """
+    import inspect
+
+    from ..sweep.tasks import REQUIRED
+    from .levenberg_marquardt import train_lm
+
+    keys: dict = {}
+    for i, prm in enumerate(inspect.signature(train_axis).parameters.values()):
+        if i == 0 or prm.name == "seed" or prm.kind is prm.VAR_KEYWORD:
+            continue
+        keys[prm.name] = REQUIRED if prm.default is prm.empty else prm.default
+    for prm in inspect.signature(train_lm).parameters.values():
+        if prm.kind is prm.KEYWORD_ONLY and prm.name not in keys:
+            keys[prm.name] = prm.default
+    keys["ratios"] = list(keys["ratios"])
+    return {**keys, **_DATA_DEFAULTS}
+
+
+def cell_record(metrics: Mapping[str, Mapping[str, Any]], n_epochs: int, best_epoch: int,
+                stop_reason: str) -> dict:
+    """The flat record of one cell: ``<split>_<metric>`` of every split, then the training's end.
+
+    Splits ``train``, ``val``, ``test`` and ``test_clean`` (the test UAVs
+    against clean targets; the test itself when the targets had no noise),
+    each with :data:`CELL_METRICS`; then ``n_epochs`` (epochs run),
+    ``best_epoch`` and ``stop_reason``.
+    """
+    record: dict = {}
+    for split in (*SPLITS, CLEAN_TEST):
+        m = metrics.get(split, metrics["test"])
+        record.update({f"{split}_{k}": m[k] for k in CELL_METRICS})
+    record.update(n_epochs=int(n_epochs), best_epoch=int(best_epoch), stop_reason=str(stop_reason))
+    return record
 
 
 def prediction_cell(params: Mapping[str, Any], seed: int) -> dict:
     """One cell of a grid: a pure function of ``(params, seed)`` returning one flat record.
 
+    The ``"train"`` task of :func:`uavstudy.sweep.run_grid` is this function,
+    and :func:`run_grid` runs its cells through that runner, so a cell's record
+    is the same whichever path runs it.
+
     Parameters
     ----------
     params : dict
-        ``data`` (a TrajectorySet or a path), ``axis``, ``activation`` (a
-        name, an instance, or ``'linear'`` for the least-squares baseline);
-        optional: ``label`` (the ``activation`` column; default its name),
-        ``noise``, ``reference``, ``clean_test`` (record ``test_clean``),
-        ``dataset``, and every keyword of :func:`train_axis`.
+        ``axis``, ``activation`` (a name, an instance, or ``'linear'`` for the
+        least-squares baseline), the data (``data``: a TrajectorySet, an
+        :class:`InMemoryTrajectories` or a path, optionally with its
+        ``data_sha256``; or ``n_uavs``, ``data_seed`` and ``generator``), and
+        any keyword of :func:`train_axis` (``noise``, ``reference``,
+        ``hidden``, ``epochs``, ``inputs``, ``ratios``, ``fit_scaling``,
+        ``init``, ``error_units`` and the ``trainlm`` parameters).
     seed : int
+        The training seed: division, initial weights and noise.
 
     Returns
     -------
     dict
-        ``dataset``, ``axis``, ``activation``, ``seed``, ``noise``, ``epochs``,
-        ``best_epoch``, ``stop_reason``, ``seconds``, and ``<split>_<metric>``
-        for every split and metric (:func:`tidy_rows` turns it into rows).
+        :func:`cell_record`: ``<split>_<metric>`` for every split and metric,
+        ``n_epochs``, ``best_epoch`` and ``stop_reason``.
 
     Examples
     --------
     >>> from uavstudy.data import generate_swarm
     >>> rec = prediction_cell({"data": generate_swarm(30, seed=1), "axis": "z",
     ...                        "activation": "tanh", "hidden": 2, "epochs": 3}, 0)
-    >>> rec["activation"], rec["epochs"] <= 3, "test_mse" in rec
-    ('tanh', True, True)
+    >>> rec["n_epochs"] <= 3, "test_mse" in rec, rec["test_clean_mse"] == rec["test_mse"]
+    (True, True, True)
     """
     p = dict(params)
-    data, reference = _data(p.pop("data", None), "data"), _data(p.pop("reference", None),
-                                                                 "reference")
+    keys = {k: p.pop(k, _DATA_DEFAULTS[k]) for k in DATA_KEYS}
+    data = _data(keys["data"], "data", keys["data_sha256"])
     if data is None:
-        raise InputError("params must give the trajectories as 'data'")
+        data = _generated(positive_int(keys["n_uavs"], "n_uavs"),
+                          positive_int(keys["data_seed"], "data_seed", minimum=0),
+                          keys["generator"])
+    reference = _data(p.pop("reference", None), "reference")
     axis, activation = p.pop("axis"), p.pop("activation")
-    label = p.pop("label", None)
-    dataset, clean = p.pop("dataset", ""), bool(p.pop("clean_test", False))
     noise = p.pop("noise", 0.0)
-    common = {"seed": seed, "noise": noise, "reference": reference}
     if isinstance(activation, str) and activation == BASELINE:
-        rows = linear_baseline(data, axis, inputs=p.get("inputs", "axis"),
-                               ratios=p.get("ratios", _RATIOS), **common)
-        metrics = {r["split"]: r for r in rows}
-        out = {"epochs": 0, "best_epoch": 0, "stop_reason": "least squares",
-               "seconds": rows[0]["seconds"]}
-        label = BASELINE
-    else:
-        run = train_axis(data, axis, activation, **common, **p)
-        metrics, rec = run.metrics, run.record
-        out = {"epochs": rec.epochs, "best_epoch": rec.best_epoch,
-               "stop_reason": rec.stop_reason, "seconds": rec.seconds}
-        label = run.activation if label is None else label
-    splits = (*SPLITS, CLEAN_TEST) if clean else SPLITS
-    record = {"dataset": dataset, "axis": axis, "activation": label, "seed": int(seed),
-              "noise": float(noise), **out}
-    for name in splits:
-        m = metrics.get(name, metrics["test"])  # clean targets: test_clean is the test
-        record.update({f"{name}_{k}": m[k] for k in _ROW_METRICS})
-    return record
+        lm_only = set(trainlm_parameters()) | {"hidden", "epochs", "fit_scaling", "init",
+                                               "error_units"}
+        unknown = sorted(set(p) - lm_only - {"inputs", "ratios"})
+        if unknown:
+            raise InputError(f"unknown parameter(s) {', '.join(unknown)} for the linear baseline")
+        rows = linear_baseline(data, axis, seed=seed, noise=noise, reference=reference,
+                               inputs=p.get("inputs", "axis"), ratios=p.get("ratios", _RATIOS))
+        return cell_record({r["split"]: r for r in rows}, 0, 0, "least squares")
+    run = train_axis(data, axis, activation, seed=seed, noise=noise, reference=reference, **p)
+    return cell_record(run.metrics, run.record.epochs, run.record.best_epoch,
+                       run.record.stop_reason)
 
 
-def tidy_rows(record: Mapping[str, Any]) -> list:
-    """The rows of one :func:`prediction_cell` record: one per split, the metric names plain."""
-    splits = [s for s in (*SPLITS, CLEAN_TEST) if f"{s}_mse" in record]
-    head = {k: record[k] for k in ("dataset", "axis", "activation", "seed")}
-    tail = {k: record[k] for k in ("epochs", "best_epoch", "stop_reason", "seconds", "noise")}
-    return [{**head, "split": s, **{k: record[f"{s}_{k}"] for k in _ROW_METRICS}, **tail}
+def tidy_rows(record: Mapping[str, Any], splits: Sequence[str] = SPLITS,
+              **columns: Any) -> list:
+    """The rows of one :func:`prediction_cell` record: one per split, the metric names plain.
+
+    ``columns`` (``dataset``, ``axis``, ``activation``, ``seed``, ``noise``,
+    ``seconds``, ...) are put in every row; ``epochs`` is the record's
+    ``n_epochs``.
+
+    Examples
+    --------
+    >>> from uavstudy.data import generate_swarm
+    >>> rec = prediction_cell({"data": generate_swarm(30, seed=1), "axis": "z",
+    ...                        "activation": "linear"}, 0)
+    >>> [r["split"] for r in tidy_rows(rec, axis="z", activation="linear", seed=0)]
+    ['train', 'val', 'test']
+    """
+    head = {k: columns.pop(k) for k in ("dataset", "axis", "activation", "seed")
+            if k in columns}
+    tail = {"epochs": record["n_epochs"], "best_epoch": record["best_epoch"],
+            "stop_reason": record["stop_reason"], **columns}
+    return [{**head, "split": s, **{k: record[f"{s}_{k}"] for k in CELL_METRICS}, **tail}
             for s in splits]
 
 
+# --- the grid ---------------------------------------------------------------------------------
 def _labelled(activations: Union[Iterable[Any], Mapping[str, Any]]) -> dict:
     if isinstance(activations, (str, Activation)):
         activations = [activations]
@@ -431,21 +562,177 @@ def _levels(noise: Any) -> list:
     return levels
 
 
-def _process_pool(workers: int, activations: Iterable[Activation]) -> Any:
-    import concurrent.futures as cf
-    import multiprocessing as mp
+def _grid_data(value: Any, name: str) -> tuple:
+    """(the set, what a cell is given): a path stays a path, an object is described by content."""
+    if value is None:
+        return None, None
+    ts = as_prediction_set(value, name)
+    if isinstance(value, (str, Path)):
+        return ts, str(value)
+    return ts, value if isinstance(value, InMemoryTrajectories) else InMemoryTrajectories(ts)
 
-    # Spawned workers import what they run; a class defined in __main__ (a notebook cell or a
-    # script) is importable only in a forked copy of this process.
-    in_main = [a for a in activations if type(a).__module__ == "__main__"]
-    method = "spawn"
-    if in_main:
-        if "fork" not in mp.get_all_start_methods():
-            raise InputError(f"activation {in_main[0].name!r} is defined in __main__, which worker "
-                             "processes cannot import here; define it in a module, or use "
-                             "workers=1")
-        method = "fork"
-    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context(method))
+
+@dataclass
+class _Plan:
+    """The cells of one grid, the columns each cell's rows get, and how to order the table."""
+
+    cells: list        # [(params, seed)]
+    columns: list      # [dict of label columns], one per cell
+    splits: tuple
+    table_columns: tuple
+    order: dict
+
+
+def _plan(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
+          activations: Union[Iterable[Any], Mapping[str, Any]] = PAPER_ACTIVATIONS,
+          seeds: Any = range(5), noise: Any = None,
+          reference: Optional[Trajectories] = None, hidden: int = 15,
+          epochs: int = 1000, inputs: str = "axis", ratios: Sequence[float] = _RATIOS,
+          baseline: bool = True, dataset: str = "", workers: int = 1,
+          **options: Any) -> _Plan:
+    ts, data = _grid_data(trajectories, "trajectories")
+    ref_set = _check_reference(ts, reference)
+    ref = None if ref_set is None else _grid_data(reference, "reference")[1]
+    labelled = _labelled(activations)
+    axes = [choice(a, "axis", AXES) for a in axes]
+    if not axes or len(set(axes)) != len(axes):
+        raise InputError(f"axes must hold at least one of x, y, z, each once, got {axes!r}")
+    seeds = seed_list(seeds, "seeds")
+    noisy = noise is not None or ref is not None
+    levels = _levels(0.0 if noise is None else noise)
+    hidden = positive_int(hidden, "hidden")
+    epochs = positive_int(epochs, "epochs")
+    inputs = choice(inputs, "inputs", INPUT_MODES)
+    extra = {k: v for k, v in options.items()
+             if k not in ("fit_scaling", "error_units", "init")}
+    trainlm_parameters(epochs=epochs, **extra)  # refuse an unknown or bad option now
+    choice(options.get("fit_scaling", "train"), "fit_scaling", ("train", "all"))
+    choice(options.get("error_units", "original"), "error_units", ("original", "normalised"))
+    from .network import INITS
+
+    choice(options.get("init", "initnw"), "init", INITS)
+    train, *_ = dividerand(ts.n_uavs, ratios, 0)  # refuse a bad split before any work starts
+    check_training_memory(hidden, 3 if inputs == "axis" else 9, ts.n_samples, train.size,
+                          ts.n_uavs, max(a.pieces for a in labelled.values()),
+                          workers=workers)
+    base = {"data": data, "reference": ref, "hidden": hidden, "epochs": epochs,
+            "inputs": inputs, "ratios": [float(r) for r in ratios], **options}
+    cells, columns = [], []
+    for a in axes:
+        for v in levels:
+            for label, act in labelled.items():
+                for s in seeds:
+                    cells.append(({**base, "axis": a, "noise": v, "activation": act}, s))
+                    columns.append({"dataset": dataset, "axis": a, "activation": label,
+                                    "seed": s, "noise": v})
+    if baseline:
+        for a in axes:
+            for v in levels:
+                for s in seeds:
+                    cells.append(({**base, "axis": a, "noise": v, "activation": BASELINE}, s))
+                    columns.append({"dataset": dataset, "axis": a, "activation": BASELINE,
+                                    "seed": s, "noise": v})
+    order = {"axis": axes, "noise": levels, "activation": [*labelled, BASELINE], "seed": seeds,
+             "split": [*SPLITS, CLEAN_TEST]}
+    return _Plan(cells, columns, (*SPLITS, CLEAN_TEST) if noisy else SPLITS,
+                 NOISE_COLUMNS if noisy else RESULT_COLUMNS, order)
+
+
+def _table(plan: _Plan, outcomes: list) -> Any:
+    import pandas as pd
+
+    rows = []
+    for cols, (record, wall) in zip(plan.columns, outcomes):
+        rows += tidy_rows(record, plan.splits, **cols, seconds=wall)
+    df = pd.DataFrame(rows)
+    df = df[[c for c in plan.table_columns if c in df.columns]
+            + [c for c in df.columns if c not in plan.table_columns]]
+    if "noise" not in plan.table_columns:
+        df = df.drop(columns="noise")
+
+    def position(column: Any) -> Any:  # the order of the arguments, not alphabetical
+        return column.map({v: i for i, v in enumerate(plan.order[column.name])})
+
+    by = [c for c in ("axis", "noise", "activation", "seed", "split") if c in df.columns]
+    return df.sort_values(by, key=position, kind="stable").reset_index(drop=True)
+
+
+def _canonical(params: dict, keys: dict) -> tuple:
+    """The cell's parameters with every key filled in, and their JSON text (to find repeats)."""
+    import json
+
+    from ..sweep.grid import describe
+
+    filled = {k: params.get(k, d) for k, d in keys.items()}
+    for k in params:
+        if k not in keys:
+            raise InputError(f"unknown option {k!r}; valid: {', '.join(keys)}")
+    text = json.dumps({k: describe(v, k) for k, v in filled.items() if k in params
+                       or not _is_required(v)}, sort_keys=True)
+    return filled, text
+
+
+def _is_required(value: Any) -> bool:
+    from ..sweep.tasks import REQUIRED
+
+    return value is REQUIRED
+
+
+def _execute(cells: list, *, workers: int, executor: Any, scheduler: Optional[str],
+             store: Any, progress: Any) -> list:
+    """Run the cells (each distinct one once) through the grid runner; (record, seconds) each."""
+    from ..sweep import run_grid as sweep
+
+    keys = cell_keys()
+    unique: dict = {}      # JSON text -> (params, {seed: None})
+    where = []
+    for params, seed in cells:
+        filled, text = _canonical(params, keys)
+        unique.setdefault(text, (filled, {}))[1].setdefault(int(seed), None)
+        where.append((text, int(seed)))
+    # One sweep per distinct list of seeds (usually one): the grid runner runs grid x seeds.
+    groups: dict = {}
+    for text, (_, seeds) in unique.items():
+        groups.setdefault(tuple(seeds), []).append(text)
+    results: dict = {}
+    for seeds, texts in groups.items():
+        grid = [unique[t][0] for t in texts]
+        kw: dict = {"store": store, "progress": progress}
+        if executor is not None:
+            kw["executor"] = executor
+        elif scheduler is not None:
+            kw.update(scheduler=scheduler, workers=None if scheduler != "local" else workers)
+        else:
+            kw["workers"] = workers
+        out = sweep("train", grid, list(seeds), **kw)
+        bad = out.failures()
+        if len(bad):
+            first = bad.iloc[0]
+            raise RuntimeError(f"{len(bad)} of {out.cells} cells failed; the first (axis "
+                               f"{first['axis']}, activation {first['activation']}, seed "
+                               f"{first['seed']}): {first['error']}")
+        table = out.table
+        fields = [c for c in table.columns if c.startswith(tuple(f"{s}_" for s in
+                                                                 (*SPLITS, CLEAN_TEST)))]
+        fields += ["n_epochs", "best_epoch", "stop_reason"]
+        records = table[fields].to_dict("records")
+        walls = table["wall_time_s"].tolist()
+        for i, text in enumerate(texts):
+            for j, s in enumerate(seeds):
+                k = i * len(seeds) + j
+                results[(text, s)] = (records[k], float(walls[k]))
+    return [results[w] for w in where]
+
+
+def _runner_options(workers: int, executor: Any, scheduler: Optional[str]) -> int:
+    workers = positive_int(workers, "workers")
+    if executor is not None and (workers != 1 or scheduler is not None):
+        raise InputError("give workers, an executor or a scheduler, not two of them: an "
+                         "executor has its own workers")
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise InputError(f"scheduler must be 'local' or a Dask scheduler address such as "
+                         f"'tcp://host:8786', got {scheduler!r}")
+    return workers
 
 
 def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
@@ -454,12 +741,18 @@ def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
              reference: Optional[Trajectories] = None, hidden: int = 15,
              epochs: int = 1000, inputs: str = "axis", ratios: Sequence[float] = _RATIOS,
              baseline: bool = True, dataset: str = "", workers: int = 1, executor: Any = None,
-             progress: bool = False, **options: Any) -> Any:
+             scheduler: Optional[str] = None, store: Any = None, progress: Any = False,
+             **options: Any) -> Any:
     """Train every (axis, noise level, activation, seed) and tabulate every split's metrics.
+
+    The cells (:func:`prediction_cell`) run through the grid runner
+    :func:`uavstudy.sweep.run_grid` (task ``"train"``).
 
     Parameters
     ----------
     trajectories : uavstudy.data.TrajectorySet or path
+        A path is what the cells are given (each process reads it once); a set
+        is described by its content (:class:`InMemoryTrajectories`).
     axes : iterable of {'x', 'y', 'z'}
     activations : iterable of names / Activations, or dict label -> name / Activation
         Default: the paper's eight. A dict gives each its label in the
@@ -473,7 +766,7 @@ def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
     reference : uavstudy.data.TrajectorySet or path, optional
         Clean targets for ``'test_clean'`` (default: the un-noised positions).
     hidden, epochs, inputs, ratios, **options
-        As for :func:`train_axis` (``options``: ``fit_scaling``,
+        As for :func:`train_axis` (``options``: ``fit_scaling``, ``init``,
         ``error_units`` and ``trainlm`` parameters).
     baseline : bool
         Add the linear least-squares baseline (``'linear'``), fitted on the
@@ -481,19 +774,25 @@ def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
     dataset : str
         Label put in the ``dataset`` column.
     workers : int
-        Processes to train in (1: in this process). Results do not depend on it.
-    executor : concurrent.futures.Executor, optional
-        Runs the cells instead (e.g. a Dask client's ``get_executor()``);
-        ``workers`` must then be 1.
+        Processes of the local pool (1: in this process). Results do not depend on it.
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Runs the cells instead; ``workers`` must then be 1.
+    scheduler : str, optional
+        ``'local'`` (a Dask ``LocalCluster`` of ``workers`` processes) or the
+        address of a running Dask scheduler (``'tcp://host:8786'``).
+    store : path, optional
+        A folder that keeps every finished cell (:func:`uavstudy.sweep.run_grid`):
+        a rerun computes only the missing ones. None keeps nothing.
     progress : bool
-        Show a tqdm progress bar on standard error.
+        Show a progress bar of cells on standard error.
 
     Returns
     -------
     pandas.DataFrame
         Columns :data:`RESULT_COLUMNS` (:data:`NOISE_COLUMNS` with noise or a
         reference), one row per (axis, noise, activation, seed, split), in
-        the order of the arguments, the baseline last.
+        the order of the arguments, the baseline last; ``seconds`` is each
+        cell's wall time.
 
     Examples
     --------
@@ -503,75 +802,63 @@ def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
     >>> sorted(df["activation"].unique()), sorted(df["split"].unique())
     (['linear', 'swish'], ['test', 'train', 'val'])
     """
-    import pandas as pd
-
-    ts = as_prediction_set(trajectories)
-    ref = _check_reference(ts, reference)
-    labelled = _labelled(activations)
-    axes = [choice(a, "axis", AXES) for a in axes]
-    if not axes or len(set(axes)) != len(axes):
-        raise InputError(f"axes must hold at least one of x, y, z, each once, got {axes!r}")
-    seeds = seed_list(seeds, "seeds")
-    noisy = noise is not None or ref is not None
-    levels = _levels(0.0 if noise is None else noise)
-    hidden = positive_int(hidden, "hidden")
-    epochs = positive_int(epochs, "epochs")
-    inputs = choice(inputs, "inputs", INPUT_MODES)
-    workers = positive_int(workers, "workers")
-    if executor is not None and workers != 1:
-        raise InputError("give workers or an executor, not both")
-    extra = {k: v for k, v in options.items() if k not in ("fit_scaling", "error_units")}
-    trainlm_parameters(epochs=epochs, **extra)  # refuse an unknown or bad option now
-    choice(options.get("fit_scaling", "train"), "fit_scaling", ("train", "all"))
-    choice(options.get("error_units", "original"), "error_units", ("original", "normalised"))
-    train, *_ = dividerand(ts.n_uavs, ratios, 0)  # refuse a bad split before any work starts
-    check_training_memory(hidden, 3 if inputs == "axis" else 9, ts.n_samples, train.size,
-                          ts.n_uavs, max(a.pieces for a in labelled.values()),
-                          workers=workers if executor is None else 1)
-
-    base = {"data": ts, "reference": ref, "noise": 0.0, "clean_test": noisy, "dataset": dataset,
-            "hidden": hidden, "epochs": epochs, "inputs": inputs, "ratios": tuple(ratios),
-            **options}
-    cells = [({**base, "axis": a, "noise": v, "activation": act, "label": label}, s)
-             for a in axes for v in levels for label, act in labelled.items() for s in seeds]
-    if baseline:
-        cells += [({**base, "axis": a, "noise": v, "activation": BASELINE}, s)
-                  for a in axes for v in levels for s in seeds]
-    records = _run_cells(cells, workers, executor, progress, labelled.values())
-    rows = [row for rec in records for row in tidy_rows(rec)]
-    df = pd.DataFrame(rows, columns=list(NOISE_COLUMNS if noisy else RESULT_COLUMNS))
-    order = {"axis": axes, "noise": levels, "activation": [*labelled, BASELINE], "seed": seeds,
-             "split": [*SPLITS, CLEAN_TEST]}
-
-    def position(column: Any) -> Any:  # the order of the arguments, not alphabetical
-        return column.map({v: i for i, v in enumerate(order[column.name])})
-
-    by = [c for c in ("axis", "noise", "activation", "seed", "split") if c in df.columns]
-    return df.sort_values(by, key=position, kind="stable").reset_index(drop=True)
+    return run_grids({"grid": dict(trajectories=trajectories, axes=axes,
+                                   activations=activations, seeds=seeds, noise=noise,
+                                   reference=reference, hidden=hidden, epochs=epochs,
+                                   inputs=inputs, ratios=ratios, baseline=baseline,
+                                   dataset=dataset, **options)},
+                     workers=workers, executor=executor, scheduler=scheduler, store=store,
+                     progress=progress)["grid"]
 
 
-def _run_cells(cells: list, workers: int, executor: Any, progress: bool,
-               activations: Iterable[Activation]) -> list:
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
+def run_grids(grids: Mapping[str, Mapping[str, Any]], *, workers: int = 1,
+              executor: Any = None, scheduler: Optional[str] = None, store: Any = None,
+              progress: Any = False) -> dict:
+    """Several grids in one sweep: every distinct cell is trained once, whichever grids share it.
 
-        bar = tqdm(total=len(cells), desc="training", unit="net")
-    params, seeds = [c[0] for c in cells], [c[1] for c in cells]
-    records = []
-    own = None
-    try:
-        if executor is None and workers > 1 and len(cells) > 1:
-            executor = own = _process_pool(workers, activations)
-        results = (map(prediction_cell, params, seeds) if executor is None
-                   else executor.map(prediction_cell, params, seeds))
-        for rec in results:
-            records.append(rec)
-            if bar is not None:
-                bar.update()
-    finally:
-        if own is not None:
-            own.shutdown(cancel_futures=True)
-        if bar is not None:
-            bar.close()
-    return records
+    Parameters
+    ----------
+    grids : dict
+        Name -> the keyword arguments of :func:`run_grid` (``trajectories``
+        included; not the executor arguments).
+    workers, executor, scheduler, store, progress
+        As for :func:`run_grid`.
+
+    Returns
+    -------
+    dict
+        Name -> the table :func:`run_grid` would return for that grid.
+
+    Examples
+    --------
+    >>> from uavstudy.data import generate_swarm
+    >>> swarm = generate_swarm(40, seed=0)
+    >>> out = run_grids({"small": dict(trajectories=swarm, axes=["z"], activations=["swish"],
+    ...                                seeds=[0], hidden=3, epochs=3),
+    ...                  "same": dict(trajectories=swarm, axes=["z"], activations=["swish"],
+    ...                               seeds=[0], hidden=3, epochs=3, baseline=False)})
+    >>> out["same"]["mse"].tolist() == out["small"].query("activation == 'swish'")["mse"].tolist()
+    True
+    """
+    if not isinstance(grids, Mapping) or not grids:
+        raise InputError("grids must be a non-empty dict of name -> run_grid arguments")
+    workers = _runner_options(workers, executor, scheduler)
+    plans = {}
+    for name, kwargs in grids.items():
+        kw = dict(kwargs)
+        bad = sorted(set(kw) & {"workers", "executor", "scheduler", "store", "progress"})
+        if bad:
+            raise InputError(f"grid {name!r}: {', '.join(bad)} apply to all the grids; give "
+                             "them to run_grids")
+        if "trajectories" not in kw:
+            raise InputError(f"grid {name!r} needs its trajectories")
+        plans[name] = _plan(kw.pop("trajectories"), workers=workers if executor is None
+                            and scheduler is None else 1, **kw)
+    cells = [c for plan in plans.values() for c in plan.cells]
+    outcomes = _execute(cells, workers=workers, executor=executor, scheduler=scheduler,
+                        store=store, progress=progress)
+    out, i = {}, 0
+    for name, plan in plans.items():
+        out[name] = _table(plan, outcomes[i:i + len(plan.cells)])
+        i += len(plan.cells)
+    return out

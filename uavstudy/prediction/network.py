@@ -1,7 +1,7 @@
 """The trajectory-prediction network: MATLAB ``fitnet`` with one hidden layer.
 
 Paper, section 3 (Figure 1: inputs, a hidden layer of 15 neurons, 201 linear
-outputs); SPEC section 2. One network per axis: its inputs are that axis's
+outputs); :ref:`methods-prediction-network`. One network per axis: its inputs are that axis's
 [start, intermediate, destination] (or all nine waypoint coordinates), its
 outputs the axis's 201 positions.
 
@@ -13,7 +13,7 @@ Processing follows ``fitnet``'s defaults, ``{'removeconstantrows',
   landing altitudes 0 are such rows);
 * the remaining rows are mapped to [-1, 1] by ``mapminmax``, the outputs
   mapped back by its reverse. The settings are fitted on the training split
-  (the study's decision, SPEC section 2). MATLAB's ``train`` fits them on all
+  (the study's decision, :ref:`methods-prediction-processing`). MATLAB's ``train`` fits them on all
   the data it is given, before the division; ``fit_scaling="all"`` does that.
 
 Initialisation is MATLAB's ``initnw``: Nguyen-Widrow for a layer whose
@@ -39,6 +39,7 @@ from ..data.trajectory_set import TrajectorySet
 from .activations import Activation, ActivationLike, get_activation
 
 __all__ = [
+    "INITS",
     "INPUT_MODES",
     "MapMinMax",
     "Network",
@@ -88,7 +89,7 @@ trajectory file (.npz, .csv, .mat)
 
 def prediction_problem(trajectories: Trajectories, axis: str,
                        inputs: str = "axis") -> tuple[np.ndarray, np.ndarray]:
-    """Inputs and targets of one axis's network (SPEC section 2).
+    """Inputs and targets of one axis's network (:ref:`methods-prediction-network`).
 
     Parameters
     ----------
@@ -488,8 +489,13 @@ def _check_inputs(inputs: Any, n_inputs: Optional[int] = None) -> np.ndarray:
     return x
 
 
+#: Initialisations of the hidden layer: MATLAB's ``initnw``, or ``rands`` for every layer.
+INITS = ("initnw", "rands")
+
+
 def fitnet(inputs: Any, targets: Any, hidden: int = 15, activation: ActivationLike = "tanh",
-           train_index: Any = None, rng: Any = None, fit_scaling: str = "train") -> Network:
+           train_index: Any = None, rng: Any = None, fit_scaling: str = "train",
+           init: str = "initnw") -> Network:
     """An initialised (untrained) ``fitnet``: processing fitted, weights by ``initnw``.
 
     Parameters
@@ -508,6 +514,12 @@ def fitnet(inputs: Any, targets: Any, hidden: int = 15, activation: ActivationLi
     fit_scaling : {'train', 'all'}
         Fit ``removeconstantrows`` and ``mapminmax`` on the training samples
         (the study's default) or on all samples (MATLAB's ``train``).
+    init : {'initnw', 'rands'}
+        The hidden layer's initial weights: Nguyen-Widrow over the
+        activation's active range, as ``initnw`` does (the default), or
+        uniform in [-1, 1] (``rands``), what ``initnw`` falls back to for a
+        transfer function without a finite active range. The output layer
+        always gets ``rands``.
 
     Returns
     -------
@@ -528,6 +540,7 @@ def fitnet(inputs: Any, targets: Any, hidden: int = 15, activation: ActivationLi
     hidden = positive_int(hidden, "hidden")
     act = get_activation(activation)
     fit_scaling = choice(fit_scaling, "fit_scaling", ("train", "all"))
+    init = choice(init, "init", INITS)
     seed = int(rng) if isinstance(rng, numbers.Integral) and not isinstance(rng, bool) else None
     gen = as_rng(rng)
     rows = (np.arange(x.shape[0]) if train_index is None or fit_scaling == "all"
@@ -545,11 +558,12 @@ def fitnet(inputs: Any, targets: Any, hidden: int = 15, activation: ActivationLi
     # Hidden layer: Nguyen-Widrow over the processed input range [-1, 1].
     proc = in_map.apply(xr[in_keep])
     in_range = np.column_stack([proc.min(axis=1), proc.max(axis=1)])
-    W1, b1 = nguyen_widrow(hidden * act.pieces, in_range, act.active_range, gen)
+    active = act.active_range if init == "initnw" else (-np.inf, np.inf)
+    W1, b1 = nguyen_widrow(hidden * act.pieces, in_range, active, gen)
     # Output layer: purelin has an infinite active range, so initnw uses rands.
     W2 = _rands(gen, out_keep.size, hidden)
     b2 = _rands(gen, out_keep.size)
-    metadata: dict = {"fit_scaling": fit_scaling}
+    metadata: dict = {"fit_scaling": fit_scaling, "init": init}
     if seed is not None:
         metadata["seed"] = seed
     return Network(act, x.shape[1], t.shape[1], in_keep, in_map, out_keep, out_map, constants,

@@ -10,12 +10,15 @@ and both let those functions check every parameter before any cell runs.
     seed is the swarm's. Keys: ``n_uavs``, ``generator`` and every keyword of
     ``run_icdab`` but those of the data (``times``: the swarm has its clock).
 ``"train"``
-    One network of chapter 2 (paper section 4.1): the seed is the training
-    seed (division and initial weights). Keys: ``axis``, ``activation``,
-    every keyword of ``train_axis`` and of ``trainlm``, and the data: ``data``
-    (a path, on every worker) or ``n_uavs``, ``data_seed`` and ``generator``
-    (default ``generate_swarm(500, seed=0)``, the study's dataset, so a cluster
-    worker needs no file).
+    One network of chapters 2 and 3 (paper section 4.1): the cell
+    :func:`uavstudy.prediction.prediction_cell`, which the chapters' grids run
+    too; the seed is the training seed (division, initial weights, noise).
+    Keys (:func:`uavstudy.prediction.cell_keys`): ``axis``, ``activation``
+    (``linear``: the least-squares baseline), every keyword of ``train_axis``
+    and of ``trainlm``, and the data: ``data`` (a path, on every worker) or
+    ``n_uavs``, ``data_seed`` and ``generator`` (default
+    ``generate_swarm(500, seed=0)``, the study's dataset, so a cluster worker
+    needs no file).
 """
 from __future__ import annotations
 
@@ -236,6 +239,8 @@ def _float_or_none(v):
 
 
 # --- the built-in task "train" ---------------------------------------------------------------
+# The task's function is uavstudy.prediction.prediction_cell itself, the cell that chapters 2
+# and 3 run through prediction.run_grid: a cell's record is the same whichever path runs it.
 _DATA_KEYS = ("data", "data_sha256", "n_uavs", "data_seed", "generator")
 _DATA_DEFAULTS = {"n_uavs": 500, "data_seed": 0, "generator": "minjerk"}
 
@@ -248,95 +253,146 @@ def _train_functions() -> tuple:
 
 
 def _train_keys() -> dict:
-    train_axis, train_lm = _train_functions()
-    keys = signature_keys(train_axis, skip={"seed"})
-    if _takes_var_keyword(train_axis):
-        # train_axis passes its other keywords to trainlm: those are keys too
-        lm = inspect.signature(train_lm).parameters.values()
-        keys.update({p.name: p.default for p in lm
-                     if p.kind is p.KEYWORD_ONLY and p.name not in keys})
-    return {**keys, "data": None, "data_sha256": None, **_DATA_DEFAULTS}
+    from ..prediction.experiments import cell_keys
+
+    return cell_keys()
+
+
+def _in_memory(value) -> bool:
+    from ..prediction.experiments import InMemoryTrajectories
+
+    return isinstance(value, InMemoryTrajectories)
 
 
 def _train_validate(params: dict) -> dict:
-    from .._io import sha256
-
     train_axis, train_lm = _train_functions()
     p = dict(params)
     if p["data"] is not None:
-        if not isinstance(p["data"], str):
+        if not (isinstance(p["data"], str) or _in_memory(p["data"])):
             raise InputError(f"data must be a path (text) or null, got {p['data']!r}")
         if any(p[k] != d for k, d in _DATA_DEFAULTS.items()):
             raise InputError("give either data (a file) or n_uavs, data_seed and generator "
                              "(a generated swarm), not both")
-        digest = sha256(existing_file(p["data"], "data"))
-        if p["data_sha256"] not in (None, digest):
-            raise InputError(f"data_sha256 {p['data_sha256']!r} does not match the file "
-                             f"{p['data']!r} (sha256 {digest})")
-        p["data_sha256"] = digest
+        if isinstance(p["data"], str):
+            digest = _file_digest(existing_file(p["data"], "data"))
+            if p["data_sha256"] not in (None, digest):
+                raise InputError(f"data_sha256 {p['data_sha256']!r} does not match the file "
+                                 f"{p['data']!r} (sha256 {digest})")
+            p["data_sha256"] = digest
+        elif p["data_sha256"] is not None:
+            raise InputError("data_sha256 applies only with data (a file)")
     else:
         if p["data_sha256"] is not None:
             raise InputError("data_sha256 applies only with data (a file)")
         p["n_uavs"], p["generator"] = _check_swarm(p["n_uavs"], p["generator"])
         p["data_seed"] = positive_int(p["data_seed"], "data_seed", minimum=0)
+    if p["reference"] is not None and not (isinstance(p["reference"], str)
+                                           or _in_memory(p["reference"])):
+        raise InputError(f"reference must be a path (text) or null, got {p['reference']!r}")
     options = _numbers({k: v for k, v in p.items() if k not in _DATA_KEYS},
                        [train_axis, train_lm])
-    trajectories = _dataset(*(p[k] for k in _DATA_KEYS))
+    _probe_cell(p, options)
+    return {**p, **options}
+
+
+@functools.lru_cache(maxsize=64)
+def _file_digest_cached(path: str, mtime_ns: int, size: int) -> str:
+    from .._io import sha256
+
+    return sha256(path)
+
+
+def _file_digest(path) -> str:
+    import os
+
+    st = os.stat(path)
+    return _file_digest_cached(str(path), st.st_mtime_ns, st.st_size)
+
+
+_PROBED: dict = {}
+
+
+def _probe_cell(p: dict, options: dict) -> None:
+    """Let the trainer check a cell's parameters, once per distinct setting (an epoch suffices)."""
+    import json
+
+    from .grid import describe
+
+    text = json.dumps({k: describe(v, k) for k, v in {**p, **options}.items()}, sort_keys=True)
+    if text in _PROBED:
+        if _PROBED[text] is not None:
+            raise InputError(_PROBED[text])
+        return
+    try:
+        _probe_once(p, options)
+    except InputError as exc:
+        _PROBED[text] = str(exc)
+        raise
+    if len(_PROBED) > 4096:
+        _PROBED.clear()
+    _PROBED[text] = None
+
+
+def _probe_once(p: dict, options: dict) -> None:
+    from ..prediction.experiments import BASELINE, linear_baseline, prediction_cell
+
+    train_axis, _ = _train_functions()
     probe = dict(options)
     axis, activation = probe.pop("axis"), probe.pop("activation")
+    trajectories = _dataset(*(p[k] for k in _DATA_KEYS))
+    if isinstance(activation, str) and activation == BASELINE:
+        _probe(linear_baseline, trajectories, axis, inputs=probe.get("inputs", "axis"),
+               ratios=probe.get("ratios", (0.7, 0.15, 0.15)))
+        _probe(prediction_cell, {**p, **options, "data": trajectories, "data_sha256": None,
+                                 **_DATA_DEFAULTS}, 0)
+        return
     if "epochs" in probe:
         # one epoch is enough to let train_axis and trainlm check every parameter
         positive_int(probe["epochs"], "epochs")
         probe["epochs"] = 1
     _probe(train_axis, trajectories, axis, activation, seed=0, **probe)
-    return {**p, **options}
 
 
 @functools.lru_cache(maxsize=4)
 def _dataset(data, data_sha256, n_uavs, data_seed, generator):
-    """The training data of a cell, kept for the next cell of the same worker."""
+    """The training data of a cell, kept for the next cell of the same process."""
+    if _in_memory(data):
+        return data.trajectories
     if data is None:
         from ..data.swarm import generate_swarm
 
         return generate_swarm(n_uavs, seed=data_seed, generator=generator)
-    from .._io import sha256
     from ..data import load_trajectories
 
-    digest = sha256(data)
-    if data_sha256 is not None and digest != data_sha256:
-        raise ValueError(f"the data file {data!r} here is not the one the sweep was checked "
-                         f"with (sha256 {digest}, expected {data_sha256})")
     return load_trajectories(data)
 
 
 def train_cell(params: dict, seed: int) -> dict:
-    """The ``train`` task: ``train_axis(trajectories, axis, activation, seed=seed, **options)``.
+    """The ``train`` task: :func:`uavstudy.prediction.prediction_cell`.
 
-    Paper section 4.1 (chapter 2); the seed fixes the division and the
-    initial weights.
+    Paper section 4.1 (chapter 2); the seed fixes the division, the initial
+    weights and the noise.
 
     Returns
     -------
     dict
-        :func:`train_record` of the run.
+        :func:`uavstudy.prediction.cell_record` of the run.
     """
-    train_axis, _ = _train_functions()
-    p = dict(params)
-    trajectories = _dataset(*(p.pop(k) for k in _DATA_KEYS))
-    run = train_axis(trajectories, p.pop("axis"), p.pop("activation"), seed=seed, **p)
-    return train_record(run)
+    from ..prediction.experiments import prediction_cell
+
+    return prediction_cell(params, seed)
 
 
 def train_record(run) -> dict:
-    """One trained network as a flat record.
+    """One trained network (a :class:`uavstudy.prediction.TrainedRun`) as a flat record.
 
     Every metric of every split as ``<split>_<metric>`` (``test_mse`` in m^2,
-    ``test_smape`` in %, ``test_n`` terms, ``test_smape_left_out`` ...),
-    then ``n_epochs`` (epochs run: ``epochs`` is the grid key of the maximum),
-    ``best_epoch`` and ``stop_reason``.
+    ``test_smape`` in %, ``test_n`` terms, ``test_smape_left_out`` ...;
+    ``test_clean`` is the test split against clean targets), then
+    ``n_epochs`` (epochs run: ``epochs`` is the grid key of the maximum),
+    ``best_epoch`` and ``stop_reason``: :func:`uavstudy.prediction.cell_record`.
     """
-    record = {f"{split}_{name}": value for split in ("train", "val", "test")
-              for name, value in run.metrics[split].items()}
-    record.update(n_epochs=int(run.record.epochs), best_epoch=int(run.record.best_epoch),
-                  stop_reason=str(run.record.stop_reason))
-    return record
+    from ..prediction.experiments import cell_record
+
+    return cell_record(run.metrics, run.record.epochs, run.record.best_epoch,
+                       run.record.stop_reason)
