@@ -6,10 +6,12 @@ import pandas as pd
 import pytest
 
 from uavstudy import InputError
-from uavstudy.reproduction import (POLICY, VERDICT_COLUMNS, VERDICTS, Claim, agrees,
-                                   comparison_verdict, decades, percentile_of, policy_table,
-                                   ranking_verdict, spearman_interval, value_verdict, verdict,
-                                   verdict_counts, verdict_table, write_verdicts)
+from uavstudy.reproduction import (ACCIDENT_DECADES, POLICY, TOLERANCES, VERDICT_COLUMNS,
+                                   VERDICTS, Claim, agrees, comparison_verdict, decades,
+                                   interval_verdict, percentile_of, policy_markdown,
+                                   policy_table, ranking_verdict, smape_verdict,
+                                   spearman_interval, value_verdict, verdict, verdict_counts,
+                                   verdict_markdown, verdict_table, write_verdicts)
 
 
 @pytest.mark.parametrize("ours, paper, measure, expected", [
@@ -32,23 +34,55 @@ def test_agreement_tolerances(ours, paper, measure, expected):
 
 
 def test_value_rule_needs_the_range_and_the_median():
-    # inside the range but the median is 3 decades off: not reproduced; the median alone agrees not
+    # inside the range but the median is 3 decades off: not reproduced; the range alone passes
     v = value_verdict(1e-9, [1e-13, 1e-12, 1e-12, 1e-6, 1e-5], "mse")
     assert v["in_range"] and not v["median_agrees"]
-    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "not reproduced")
-    # the median agrees, but every seed lies above the paper's value: only the second reading passes
+    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "reproduced")
+    # the median agrees, but every seed lies above the paper's value: neither reading passes
     v = value_verdict(1.0e-9, [3e-9, 4e-9, 5e-9, 6e-9, 7e-9], "mse")
     assert v["median_agrees"] and not v["in_range"]
-    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "reproduced")
+    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "not reproduced")
     v = value_verdict(7, [6, 7, 7, 8, 9] * 4, "count")
     assert v["verdict"] == "reproduced" and v["n"] == 20
     assert v["p5"] == 6 and v["p95"] == 9 and v["median"] == 7
 
 
+def test_the_range_is_of_observed_values():
+    # five seeds spread over decades: the range is [smallest, largest], not interpolated
+    v = value_verdict(1e-20, [1e-26, 2e-13, 3e-12, 4e-9, 5e-9], "mse")
+    assert (v["p5"], v["p95"]) == (1e-26, 5e-9) and v["in_range"]
+    # twenty swarms: one value left out at each end
+    v = value_verdict(7, list(range(20)), "count")
+    assert (v["p5"], v["p95"]) == (0, 18)
+
+
 def test_value_rule_with_one_value_is_the_tolerance():
-    assert value_verdict(262, 252, "count")["verdict"] == "not reproduced"  # 252 is not 262's range
-    assert value_verdict(262, 262, "count")["verdict"] == "reproduced"
+    assert value_verdict(262, 252, "count")["verdict"] == "reproduced"      # -3.8 %
+    assert value_verdict(262, 229, "count")["verdict"] == "not reproduced"  # -12.6 %
     assert value_verdict(262, [np.nan], "count")["verdict"] == "not determinable"
+
+
+def test_a_smape_agreement_beside_a_far_off_mse_is_accidental():
+    mse = [1e-3, 2e-3, 3e-3, 4e-3, 5e-3]
+    v = smape_verdict(0.15, [0.13, 0.14, 0.15, 0.2, 0.3], 5.1e-11, mse)
+    assert v["accidental"] and v["verdict"] == "not reproduced"
+    assert v["mse_decades"] == pytest.approx(math.log10(3e-3 / 5.1e-11))
+    # the same SMAPE beside an MSE within the accident bound agrees
+    near = [5.1e-11 * 10 ** (ACCIDENT_DECADES - 0.5)] * 5
+    v = smape_verdict(0.15, [0.13, 0.14, 0.15, 0.2, 0.3], 5.1e-11, near)
+    assert not v["accidental"] and v["verdict"] == "reproduced"
+    # the second reading is the literal formula, by the same rule
+    v = smape_verdict(0.15, [0.13, 0.14, 0.15, 0.2, 0.3], 5.1e-11, near, [1.0] * 5)
+    assert v["alternative_verdict"] == "not reproduced" and v["literal_median"] == 1.0
+
+
+def test_an_interval_claim_and_its_upper_bound_reading():
+    v = interval_verdict(1e-14, 1e-11, [2e-26, 3e-25, 8e-15])
+    assert (v["verdict"], v["alternative_verdict"]) == ("not reproduced", "reproduced")
+    assert interval_verdict(1e-14, 1e-11, [1e-15, 1e-10])["verdict"] == "reproduced"
+    assert interval_verdict(1e-11, 1e-14, [2e-10])["verdict"] == "not reproduced"
+    with pytest.raises(InputError, match="factor tolerance"):
+        interval_verdict(1, 2, [1], "count")
 
 
 def test_percentile_places_the_paper_in_ours():
@@ -83,23 +117,46 @@ def test_spearman_interval_covers_a_perfect_and_a_reversed_ranking():
     rows = np.tile([1.0, 2.0, 3.0, 4.0], (6, 1)) + np.random.default_rng(0).normal(0, 0.1, (6, 4))
     same = spearman_interval(pd.DataFrame(rows, columns=list("abcd")), paper, n_boot=200)
     assert same["rho"] == pytest.approx(1.0) and same["low"] > 0.5
+    assert same["verdict"] == "reproduced"
     rev = spearman_interval(pd.DataFrame(rows[:, ::-1], columns=list("abcd")), paper, n_boot=200)
     assert rev["rho"] == pytest.approx(-1.0) and rev["high"] < 0
+    assert rev["verdict"] == "not reproduced"
     with pytest.raises(InputError, match="no column"):
         spearman_interval(pd.DataFrame(rows[:, :3], columns=list("abc")), paper)
 
 
-def _claim(i, v="reproduced"):
+def test_the_vectorised_bootstrap_is_spearmans_rho_of_each_resample():
+    # against scipy's spearmanr on the same resamples, ties among the medians included
+    from scipy.stats import spearmanr
+
+    from uavstudy._checks import as_rng
+
+    gen = np.random.default_rng(3)
+    table = np.round(gen.lognormal(0, 3, size=(5, 6)), 1)
+    table[:, 2] = table[:, 1]  # a tie in every resample
+    paper = pd.Series(gen.permutation(6).astype(float), index=list("abcdef"))
+    got = spearman_interval(pd.DataFrame(table, columns=list("abcdef")), paper, n_boot=300,
+                            rng=5)
+    picks = as_rng(5).integers(0, 5, (300, 5))
+    ref = [spearmanr(np.median(table[p], axis=0), paper.to_numpy()).statistic for p in picks]
+    lo, hi = np.nanpercentile(ref, [2.5, 97.5])
+    assert got["low"] == pytest.approx(lo) and got["high"] == pytest.approx(hi)
+
+
+def _claim(i, v="reproduced", level="claim"):
     return Claim(id=f"4.2-{i}", section="4.2", claim=f"c{i}", kind="value", paper="1", ours="1",
                  verdict=v, alternative_verdict=v, alternative_reading="-", rule="value",
-                 evidence="chapter 4")
+                 evidence="chapter 4", evidence_ref="ch4", level=level)
 
 
 def test_verdict_table_and_file(tmp_path):
-    table = verdict_table([_claim(1), _claim(2, "not reproduced"), _claim(3, "not determinable")])
+    table = verdict_table([_claim(1), _claim(2, "not reproduced"), _claim(3, "not determinable"),
+                           _claim(4, level="table cell")])
     assert list(table.columns) == list(VERDICT_COLUMNS)
     assert verdict_counts(table).to_dict() == {"reproduced": 1, "not reproduced": 1,
                                                "not determinable": 1}
+    assert verdict_counts(table, level="table cell")["reproduced"] == 1
+    assert verdict_counts(table, level=None)["reproduced"] == 2
     path = tmp_path / "verdicts.csv"
     write_verdicts(table, path)
     back = pd.read_csv(path, keep_default_na=False)
@@ -123,6 +180,27 @@ def test_policy_is_stated_for_every_kind():
     table = policy_table()
     assert set(table.index) == set(POLICY) == {"value", "comparison", "ranking", "property"}
     assert table.notna().all().all()
+
+
+def test_the_policy_prose_is_built_from_the_rules():
+    text = policy_markdown()
+    for kind, rule in POLICY.items():
+        assert f"(`{kind}`)" in text and rule["second reading"] in text
+    assert f"more than {ACCIDENT_DECADES:g} decades" in text
+    assert "factor of 10" in POLICY["value"]["tolerance"] and TOLERANCES["mse"][1] == 10.0
+    assert "..." not in text
+
+
+def test_the_markdown_table_keeps_every_text_whole():
+    long = "a claim " * 40 + "| with a bar"
+    table = verdict_table([Claim(id="1-1", section="1", claim=long, kind="property", paper="p",
+                                 ours="o", verdict="reproduced",
+                                 alternative_verdict="not reproduced", alternative_reading="r",
+                                 rule="rule", evidence="e", evidence_ref="ch2-ranking")])
+    md = verdict_markdown(table)
+    row = md.splitlines()[2]
+    assert " ".join(long.split()).replace("|", "\\|") in row and "..." not in md
+    assert "{ref}`ch2-ranking`" in row and "**reproduced**" in row
 
 
 def test_decades_and_refusals():

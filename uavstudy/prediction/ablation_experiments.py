@@ -28,8 +28,8 @@ from .activations import ADAPTOSWELLIGAUSS_VARIANTS, AdaptoSwelliGauss
 from .activations import ContinuousAdaptoSwelliGauss, get_activation
 from .experiments import run_grid
 
-__all__ = ["ABLATION_PARTS", "CODED_VARIANTS", "ablation_parts", "hyperparameter_sweeps",
-           "noise_free_flight"]
+__all__ = ["ABLATION_PARTS", "CODED_VARIANTS", "ablation_parts", "hyperparameter_settings",
+           "hyperparameter_sweeps", "label_sweeps", "net_input_medians", "noise_free_flight"]
 
 #: The ablation of section 3.2: each part alone, the whole, and the continuous variant.
 ABLATION_PARTS = ("swish", "elliott", "elliott_gauss", "adaptoswelligauss",
@@ -55,6 +55,48 @@ def ablation_parts(join: str = "offset") -> dict:
     parts = {name: get_activation(name) for name in ABLATION_PARTS}
     parts["adaptoswelligauss_continuous"] = ContinuousAdaptoSwelliGauss(join=join)
     return parts
+
+
+def hyperparameter_settings(grids: Mapping[str, Iterable[float]],
+                            base: Optional[Mapping[str, float]] = None) -> dict:
+    """The AdaptoSwelliGauss of each one-at-a-time setting, by label (``'alpha=0.14'``).
+
+    Returns
+    -------
+    dict
+        Label -> ``(parameter, value, AdaptoSwelliGauss)``; every value of each
+        swept hyperparameter replaces the paper's, the others kept at ``base``
+        (default: the paper's 0.14, 0.5, 0.5, 0.25).
+
+    Examples
+    --------
+    >>> list(hyperparameter_settings({"alpha": [0.0, 0.14]}))
+    ['alpha=0', 'alpha=0.14']
+    """
+    names = tuple(ACTIVATION_HYPERPARAMETERS)
+    base = dict(ACTIVATION_HYPERPARAMETERS if base is None else base)
+    bad = sorted(set(base) - set(names)) + sorted(set(grids) - set(names))
+    if bad:
+        raise InputError(f"unknown hyperparameter(s) {', '.join(bad)}; valid: {', '.join(names)}")
+    if not grids:
+        raise InputError("grids must hold at least one hyperparameter with values")
+    out: dict = {}
+    for parameter, values in grids.items():
+        values = [real(v, f"each {parameter} value") for v in values]
+        if not values:
+            raise InputError(f"the sweep of {parameter} has no values")
+        for v in values:
+            setting: dict[str, Any] = {**base, parameter: v}
+            out[f"{parameter}={v:g}"] = (parameter, v, AdaptoSwelliGauss(**setting))
+    return out
+
+
+def label_sweeps(df: Any, settings: Mapping[str, tuple]) -> Any:
+    """The grid of :func:`hyperparameter_settings` with its ``parameter`` and ``value`` columns."""
+    df = df.copy()
+    df["parameter"] = df["activation"].map(lambda s: settings[s][0])
+    df["value"] = df["activation"].map(lambda s: settings[s][1])
+    return df
 
 
 def hyperparameter_sweeps(trajectories: Trajectories, grids: Mapping[str, Iterable[float]], *,
@@ -84,29 +126,49 @@ def hyperparameter_sweeps(trajectories: Trajectories, grids: Mapping[str, Iterab
         ``parameter`` and ``value``; the ``activation`` column reads e.g.
         ``'alpha=0.14'``.
     """
-    names = tuple(ACTIVATION_HYPERPARAMETERS)
-    base = dict(ACTIVATION_HYPERPARAMETERS if base is None else base)
-    bad = sorted(set(base) - set(names)) + sorted(set(grids) - set(names))
-    if bad:
-        raise InputError(f"unknown hyperparameter(s) {', '.join(bad)}; valid: {', '.join(names)}")
-    if not grids:
-        raise InputError("grids must hold at least one hyperparameter with values")
-    labelled: dict = {}
-    what: dict = {}
-    for parameter, values in grids.items():
-        values = [real(v, f"each {parameter} value") for v in values]
-        if not values:
-            raise InputError(f"the sweep of {parameter} has no values")
-        for v in values:
-            label = f"{parameter}={v:g}"
-            setting: dict[str, Any] = {**base, parameter: v}
-            labelled[label] = AdaptoSwelliGauss(**setting)
-            what[label] = (parameter, v)
-    df = run_grid(trajectories, axes=(axis,), activations=labelled, seeds=seeds, baseline=False,
-                  **options)
-    df["parameter"] = df["activation"].map(lambda s: what[s][0])
-    df["value"] = df["activation"].map(lambda s: what[s][1])
-    return df
+    settings = hyperparameter_settings(grids, base)
+    df = run_grid(trajectories, axes=(axis,), activations={k: v[2] for k, v in settings.items()},
+                  seeds=seeds, baseline=False, **options)
+    return label_sweeps(df, settings)
+
+
+def net_input_medians(trajectories: Trajectories, axis: str = "x", seeds: Any = range(5),
+                      activation: Any = "adaptoswelligauss", **options: Any) -> Any:
+    """The median of the hidden layer's net inputs of trained networks, one per seed (section 4.1).
+
+    The paper says its hyperparameters "are the median of the input to the
+    activation functions"; this is the median that can be measured: of every
+    hidden net input of the network trained from each seed, over all UAVs of
+    the set (MATLAB passes them as one matrix).
+
+    Parameters
+    ----------
+    trajectories : uavstudy.data.TrajectorySet or path
+    axis : {'x', 'y', 'z'}
+    seeds : range, list of int or text
+    activation : str or Activation
+        Default: the paper's formula.
+    **options
+        As for :func:`uavstudy.prediction.train_axis` (``hidden``, ``epochs``, ...).
+
+    Returns
+    -------
+    pandas.Series
+        Index ``seed``; the median net input of that seed's trained network.
+    """
+    import pandas as pd
+
+    from .._checks import seed_list
+    from .experiments import train_axis
+    from .network import as_prediction_set, hidden_net_inputs, prediction_problem
+
+    ts = as_prediction_set(trajectories)
+    x = prediction_problem(ts, axis, options.get("inputs", "axis"))[0]
+    out = {}
+    for s in seed_list(seeds, "seeds"):
+        run = train_axis(ts, axis, activation, seed=s, **options)
+        out[s] = float(np.median(hidden_net_inputs(run.network, x)))
+    return pd.Series(out, name="median net input").rename_axis("seed")
 
 
 def noise_free_flight(flight: Trajectories) -> TrajectorySet:

@@ -14,7 +14,11 @@ from .._checks import InputError, choice
 from .experiments import AXES, CLEAN_TEST, SPLITS
 from .metrics import METRICS
 
-__all__ = ["aggregate_over_seeds", "format_summary", "noise_table", "ranking", "summary_table"]
+__all__ = ["ROUNDING_FLOOR_M2", "aggregate_over_seeds", "format_summary", "noise_table", "ranking",
+           "stable_number", "stable_range", "summary_table"]
+
+#: MSEs below this (m^2) are rounding level: shown as "< 1e-20", whose digits vary by machine.
+ROUNDING_FLOOR_M2 = 1e-20
 
 
 def aggregate_over_seeds(results: Any, by: Sequence[str] = ("activation",),
@@ -144,3 +148,54 @@ def format_summary(summary: Any) -> Any:
         out["paper mse"] = [_sci(v) if np.isfinite(v) else "" for v in summary["paper_mse"]]
         out["paper smape"] = [_pct(v) if np.isfinite(v) else "" for v in summary["paper_smape"]]
     return out
+
+
+def stable_number(value: Any, floor: float = ROUNDING_FLOOR_M2, digits: int = 2,
+                  unit: str = "") -> str:
+    """A number in a form that does not change with the machine's floating-point library.
+
+    Values below ``floor`` (rounding level after a long training, whose digits
+    differ between BLAS builds) read ``"< floor"``; others get ``digits``
+    significant digits in scientific notation. NaN reads ``"n/a"``.
+
+    Examples
+    --------
+    >>> stable_number(2.2430017e-26), stable_number(3.0612e-06), stable_number(float("nan"))
+    ('< 1e-20', '3.1e-06', 'n/a')
+    >>> stable_number(0.1357, floor=0, unit=" %")
+    '1.4e-01 %'
+    """
+    if value is None or not np.isfinite(value):
+        return "n/a"
+    if floor and abs(value) < floor:
+        return f"< {floor:.0e}".replace("e-0", "e-").replace("e+0", "e+") + unit
+    return f"{value:.{digits - 1}e}" + unit
+
+
+def stable_range(values: Any, floor: float = ROUNDING_FLOOR_M2, digits: int = 2,
+                 percent: bool = False) -> str:
+    """Median [5th, 95th percentile] of ``values`` in the form of :func:`stable_number`.
+
+    The percentiles are observed values, not interpolated (values spread over
+    decades would otherwise give a bound no seed reached): with five seeds the
+    range is [smallest, largest], with twenty it leaves out one at each end.
+    With ``percent``, plain decimals at ``digits`` significant digits and a % sign.
+
+    Examples
+    --------
+    >>> stable_range([1e-26, 2e-13, 3e-12, 4e-9, 5e-9])
+    '3.0e-12 [< 1e-20, 5.0e-09]'
+    >>> stable_range([0.13, 0.15, 0.2], percent=True)
+    '0.15 % [0.13, 0.2]'
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return "n/a"
+    med = float(np.median(v))
+    lo, hi = (float(x) for x in np.percentile(v, [5, 95], method="inverted_cdf"))
+    if percent:
+        f = (lambda x: f"{x:.{digits}g}")
+        return f"{f(med)} % [{f(lo)}, {f(hi)}]"
+    f = (lambda x: stable_number(x, floor, digits))
+    return f"{f(med)} [{f(lo)}, {f(hi)}]"

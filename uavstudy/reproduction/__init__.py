@@ -1,0 +1,74 @@
+"""The reproduction summary (chapter 5): the verdict policy, the claims and the verdict table.
+
+* :mod:`~uavstudy.reproduction.policy`: the rules, stated once, before any number;
+* :mod:`~uavstudy.reproduction.table`: the verdict table, its file and its rendering;
+* :mod:`~uavstudy.reproduction.prediction_claims`: the claims of sections 2, 3.2, 4 and 4.1,
+  from the records of chapters 2 and 3;
+* :mod:`~uavstudy.reproduction.icdab_claims`: the claims of the abstract, section 1 and
+  section 4.2 (ICDAB).
+"""
+from .icdab_claims import IcdabEvidence
+from .icdab_claims import icdab_claims
+from .icdab_claims import icdab_evidence
+from .policy import ACCIDENT_DECADES
+from .policy import KINDS
+from .policy import MAJORITY
+from .policy import POLICY
+from .policy import RANGE_PERCENTILES
+from .policy import TOLERANCES
+from .policy import VERDICTS
+from .policy import agrees
+from .policy import comparison_verdict
+from .policy import decades
+from .policy import interval_verdict
+from .policy import percentile_of
+from .policy import policy_markdown
+from .policy import policy_table
+from .policy import property_verdict
+from .policy import ranking_verdict
+from .policy import smape_verdict
+from .policy import spearman_interval
+from .policy import value_verdict
+from .policy import verdict
+from .prediction_claims import prediction_claims
+from .table import LEVELS
+from .table import VERDICT_COLUMNS
+from .table import Claim
+from .table import verdict_counts
+from .table import verdict_markdown
+from .table import verdict_table
+from .table import write_verdicts
+
+__all__ = [
+    "ACCIDENT_DECADES",
+    "KINDS",
+    "LEVELS",
+    "MAJORITY",
+    "POLICY",
+    "RANGE_PERCENTILES",
+    "TOLERANCES",
+    "VERDICTS",
+    "VERDICT_COLUMNS",
+    "Claim",
+    "IcdabEvidence",
+    "agrees",
+    "comparison_verdict",
+    "decades",
+    "icdab_claims",
+    "icdab_evidence",
+    "interval_verdict",
+    "percentile_of",
+    "policy_markdown",
+    "policy_table",
+    "prediction_claims",
+    "property_verdict",
+    "ranking_verdict",
+    "smape_verdict",
+    "spearman_interval",
+    "value_verdict",
+    "verdict",
+    "verdict_counts",
+    "verdict_markdown",
+    "verdict_table",
+    "write_verdicts",
+]

@@ -1,0 +1,647 @@
+"""The claims of the paper's sections 2, 3.2, 4 and 4.1, each with its verdict, from the records.
+
+Every number comes from a record a chapter wrote (chapter 2's
+``activation_comparison.csv``, chapter 3's ``adaptoswelligauss_ablations.csv``)
+or from a function of the package (the shape of AdaptoSwelliGauss); the rules
+are those of :mod:`uavstudy.reproduction.policy`. Nothing here is typed from a
+result: the paper's values come from :mod:`uavstudy.paper`.
+"""
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+import pandas as pd
+
+from .._checks import InputError
+from ..paper import ACTIVATION_HYPERPARAMETERS, ACTIVATION_TABLES, EARLIER_WORK
+from ..prediction.summaries import stable_number, stable_range
+from .policy import (ACCIDENT_DECADES, VERDICTS, comparison_verdict, interval_verdict,
+                     property_verdict, ranking_verdict, smape_verdict, spearman_interval,
+                     value_verdict, verdict)
+from .table import Claim
+
+__all__ = ["NAMES", "STANDARD", "prediction_claims", "seed_matrix", "test_rows"]
+
+#: The paper's spelling of the activations.
+NAMES = {"sigmoid": "Sigmoid", "tanh": "Tanh", "relu": "ReLU", "leaky_relu": "Leaky ReLU",
+         "swish": "Swish", "maxout": "Maxout", "elliott": "Elliott",
+         "adaptoswelligauss": "AdaptoSwelliGauss", "linear": "the linear map",
+         "elliott_gauss": "Elliott x Gaussian"}
+#: The paper's seven standard activations (its eighth is AdaptoSwelliGauss).
+STANDARD = ("sigmoid", "tanh", "relu", "leaky_relu", "swish", "maxout", "elliott")
+_ASG = "adaptoswelligauss"
+_TABLES = {"x": "Table 5", "y": "Table 6", "z": "Table 7"}
+_SEEDS_NOTE = "5-95 % range over seeds (observed values)"
+
+
+def _names(items) -> str:
+    items = [NAMES.get(i, i) for i in items]
+    return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
+
+
+def test_rows(record: pd.DataFrame, dataset: str = "minjerk", setting: str = "default",
+              split: str = "test") -> pd.DataFrame:
+    """The rows of one dataset, setting and split of a record."""
+    r = record[(record["dataset"] == dataset) & (record["split"] == split)]
+    if "setting" in r.columns:
+        r = r[r["setting"] == setting]
+    return r
+
+
+def seed_matrix(rows: pd.DataFrame, axis: str, activations, metric: str = "mse") -> pd.DataFrame:
+    """One row per seed, one column per activation: ``metric`` on one axis (seeds in common)."""
+    sub = rows[(rows["axis"] == axis) & rows["activation"].isin(list(activations))]
+    m = sub.pivot_table(index="seed", columns="activation", values=metric, aggfunc="first")
+    return m.reindex(columns=list(activations)).dropna()
+
+
+def _values(rows, axis, activation, metric) -> np.ndarray:
+    sub = rows[(rows["axis"] == axis) & (rows["activation"] == activation)].sort_values("seed")
+    return sub[metric].to_numpy(dtype=float)
+
+
+def _best(rows, axis, activations, k=1) -> list:
+    med = seed_matrix(rows, axis, activations).median()
+    return list(med.sort_values(kind="stable").index[:k])
+
+
+def _claim(**kw) -> Claim:
+    return Claim(**kw)
+
+
+# --- section 2, Table 1 -----------------------------------------------------------------------
+def _table1(rows, flight) -> Claim:
+    bests = {a: _best(rows, a, (*STANDARD, _ASG))[0] for a in "xyz"}
+    meds = {a: float(np.median(_values(rows, a, bests[a], "mse"))) for a in "xyz"}
+    v = interval_verdict(1e-14, 1e-11, list(meds.values()))
+    linear = [float(np.median(_values(rows, a, "linear", "mse"))) for a in "xyz"]
+    ours = "; ".join(f"{a.upper()} {NAMES[b]} {stable_number(meds[a])}" for a, b in bests.items())
+    note = (f"The linear least-squares map reaches {stable_number(max(linear))} m² or less on "
+            f"every axis of the same data, so the gap to the earlier work is the data's: "
+            f"these positions are exactly linear in the waypoints.")
+    if flight is not None and len(flight):
+        fl = [float(np.median(_values(flight, a, act, "mse"))) for a in "xyz"
+              for act in (*STANDARD, _ASG, "linear")
+              if len(_values(flight, a, act, "mse"))]
+        note += (f" On the flight data (gusts, sensor noise) every network and the linear map "
+                 f"end at {stable_number(min(fl))} to {stable_number(max(fl))} m², the order of "
+                 f"the earlier work.")
+    earlier = "; ".join(f"{w['work']} {w['metric']} {w['value']:g}" for w in EARLIER_WORK)
+    return _claim(
+        id="2-1", section="2, Table 1",
+        claim="The activations reach errors of the order of 1e-11 to 1e-14, against 1e-3 in "
+              "earlier work",
+        kind="value", paper=f"1e-11 to 1e-14 (earlier: {earlier})",
+        ours=f"best network's median test MSE, m²: {ours}",
+        verdict=v["verdict"], alternative_verdict=v["alternative_verdict"],
+        alternative_reading="the order read as an upper bound: at most 1e-10 m²",
+        rule="our best network's median test MSE on each axis within 1e-14 to 1e-11 m², "
+             "widened by the MSE tolerance (a factor 10) at both ends",
+        evidence="chapter 2, What the linearity of the minjerk data means",
+        evidence_ref="ch2-linearity", note=note)
+
+
+# --- section 3.2, AdaptoSwelliGauss ---------------------------------------------------------
+def _shape_claims(noise: Optional[pd.DataFrame], parts_note: str) -> list:
+    from ..prediction.shape import branch_jump, shape_properties
+
+    alpha = ACTIVATION_HYPERPARAMETERS["alpha"]
+    p = shape_properties(_ASG)
+    c = shape_properties("adaptoswelligauss_beta014")
+    j = branch_jump(_ASG, alpha)
+    jc = branch_jump("adaptoswelligauss_beta014", alpha)
+    coded = "the authors' sigma(0.14 x) in swish (the elementwise one of their coded variants)"
+    out = [
+        _claim(id="3.2-1", section="3.2", claim="AdaptoSwelliGauss is unbounded above",
+               kind="property", paper="unbounded above",
+               ours=f"at most {p['max']:.3f} (at x = {p['argmax']:.2f}); f(1e6) = "
+                    f"{p['far_plus'][1] + 0.0:g}",
+               verdict=property_verdict(p["far_plus"][1] > 1e3),
+               alternative_verdict=property_verdict(c["far_plus"][1] > 1e3),
+               alternative_reading=coded,
+               rule="unbounded above when f(1e6) > 1e3; the Elliott branch times a Gaussian "
+                    "tends to 0",
+               evidence="chapter 3, Unbounded above, bounded below", evidence_ref="ch3-bounds"),
+        _claim(id="3.2-2", section="3.2", claim="AdaptoSwelliGauss is bounded below",
+               kind="property", paper="bounded below",
+               ours=f"smallest value {p['min']:.3f} (swish's minimum, at x = {p['argmin']:.2f})",
+               verdict=property_verdict(np.isfinite(p["min"]) and p["far_minus"][1] > -1e3),
+               alternative_verdict=property_verdict(np.isfinite(c["min"])
+                                                    and c["far_minus"][1] > -1e3),
+               alternative_reading=coded,
+               rule="bounded below when the smallest value on [-20, 20] is finite and "
+                    "f(-1e6) > -1e3",
+               evidence="chapter 3, Unbounded above, bounded below", evidence_ref="ch3-bounds"),
+        _claim(id="3.2-3", section="3.2",
+               claim="AdaptoSwelliGauss is smooth, facilitating differentiability",
+               kind="property", paper="smooth",
+               ours=f"jumps by {j['jump']:+.4f} at alpha = {alpha:g}, its slope by "
+                    f"{j['slope_jump']:+.3f}",
+               verdict=property_verdict(abs(j["jump"]) < 1e-12 and abs(j["slope_jump"]) < 1e-12),
+               alternative_verdict=property_verdict(abs(jc["jump"]) < 1e-12
+                                                    and abs(jc["slope_jump"]) < 1e-12),
+               alternative_reading=coded,
+               rule="smooth when neither the value nor the slope jumps where the branches meet",
+               evidence="chapter 3, Smooth, facilitating differentiability",
+               evidence_ref="ch3-smooth"),
+        _claim(id="3.2-4", section="3.2", claim="AdaptoSwelliGauss is non-monotonic",
+               kind="property", paper="non-monotonic",
+               ours="falls to swish's minimum, rises to alpha, drops at the jump, peaks near "
+                    f"x = {p['argmax']:.2f}, decays to 0",
+               verdict=property_verdict(not p["monotonic"]),
+               alternative_verdict=property_verdict(not c["monotonic"]),
+               alternative_reading=coded,
+               rule="non-monotonic when the function both rises and falls on [-20, 20]",
+               evidence="chapter 3, Non-monotonic", evidence_ref="ch3-monotonic"),
+    ]
+    out.append(_noise_claim(noise))
+    out.append(_claim(
+        id="3.2-6", section="3.2",
+        claim="Swish captures smooth transitions and maintains continuity; Elliott captures "
+              "abrupt changes of direction, altitude or velocity",
+        kind="property", paper="the parts' roles", ours=parts_note,
+        verdict=VERDICTS[2], alternative_verdict=VERDICTS[2],
+        alternative_reading="none: no consequence is stated that could be measured",
+        rule="not determinable: the paper states no measurable consequence, and the minjerk "
+             "trajectories have no abrupt changes (they are polynomials)",
+        evidence="chapter 3, Its parts", evidence_ref="ch3-parts"))
+    return out
+
+
+def _noise_claim(noise: Optional[pd.DataFrame]) -> Claim:
+    base = dict(id="3.2-5", section="3.2 (and 1)",
+                claim="The scaled and shifted Gaussian makes AdaptoSwelliGauss robust against "
+                      "noisy data (mitigates the impact of noisy data points)",
+                kind="comparison", paper="mitigates noise (no experiment reported)",
+                alternative_reading="the clean-target test MSE itself, not its increase over "
+                                    "the noise-free run",
+                rule="Elliott x Gaussian against Elliott alone, on the same noisy targets and "
+                     "seeds: the increase of the clean-target test MSE over the same seed's "
+                     "noise-free run must be smaller with the Gaussian, in the median and in "
+                     "80 % of the (noise level, seed) pairs",
+                evidence="chapter 3, Mitigating the impact of noisy data points",
+                evidence_ref="ch3-noise")
+    if noise is None or not len(noise):
+        return _claim(**base, ours="chapter 3's record is absent", verdict=VERDICTS[2],
+                      alternative_verdict=VERDICTS[2])
+    clean = noise[(noise["split"] == "test_clean")]
+    piv = clean.pivot_table(index=["noise", "seed"], columns="activation", values="mse",
+                            aggfunc="first")
+    if not {"elliott", "elliott_gauss"} <= set(piv.columns) or 0.0 not in piv.index.levels[0]:
+        return _claim(**base, ours="the record lacks Elliott, Elliott x Gaussian or the "
+                                   "noise-free run", verdict=VERDICTS[2],
+                      alternative_verdict=VERDICTS[2])
+    quiet = piv.xs(0.0, level="noise")
+    noisy = piv[piv.index.get_level_values("noise") > 0]
+    seeds = noisy.index.get_level_values("seed")
+    inc = {a: noisy[a].to_numpy() - quiet.loc[seeds, a].to_numpy()
+           for a in ("elliott", "elliott_gauss")}
+    main = comparison_verdict(inc["elliott_gauss"], inc["elliott"])
+    alt = comparison_verdict(noisy["elliott_gauss"].to_numpy(), noisy["elliott"].to_numpy())
+    levels = sorted(set(noisy.index.get_level_values("noise")))
+    per_level = []
+    for lv in levels:
+        sub = noisy.xs(lv, level="noise")
+        q = quiet.loc[sub.index]
+        e, g = sub["elliott"] - q["elliott"], sub["elliott_gauss"] - q["elliott_gauss"]
+        per_level.append(f"sigma {lv:g} m: {int((g < e).sum())} of {len(sub)} seeds")
+    note = ""
+    if _ASG in piv.columns:
+        others = [a for a in piv.columns if a not in (_ASG, "linear")]
+        best = sum(bool(noisy.xs(lv, level="noise").median()[_ASG]
+                        < noisy.xs(lv, level="noise").median()[others].min()) for lv in levels)
+        note = (f"AdaptoSwelliGauss itself learns less noise than "
+                f"{_names(o for o in others)} at {best} of {len(levels)} noise levels "
+                f"(median clean-target test MSE).")
+        if "linear" in piv.columns:
+            lin = sum(bool(noisy.xs(lv, level="noise").median().idxmin() == "linear")
+                      for lv in levels)
+            note += f" The linear map learns the least at {lin} of {len(levels)}."
+    return _claim(**base, ours=f"the Gaussian lowers the increase in {main['share_better']:.0%} "
+                               f"of {main['n']} pairs ({'; '.join(per_level)})",
+                  verdict=main["verdict"], alternative_verdict=alt["verdict"], note=note)
+
+
+def _alpha_claim(medians: Optional[pd.Series]) -> Claim:
+    base = dict(id="3.2-7", section="3.2",
+                claim="AdaptoSwelliGauss adapts: alpha is adjusted during training",
+                kind="property", paper="alpha adjusted during training; 0.14 reported",
+                alternative_reading="the authors' code: the switch is the median of the "
+                                    "net-input matrix, which moves with the weights",
+                rule="not determinable: the paper gives no rule that adjusts alpha and reports "
+                     "one fixed value",
+                evidence="chapter 3, The authors' coded variants", evidence_ref="ch3-coded",
+                verdict=VERDICTS[2])
+    if medians is None or not len(medians):
+        return _claim(**base, ours="no trained networks measured",
+                      alternative_verdict=VERDICTS[2])
+    moves = float(medians.max() - medians.min())
+    return _claim(**base, ours=f"the median of the trained networks' net inputs, where the "
+                               f"authors' code switches, is {medians.min():+.2f} to "
+                               f"{medians.max():+.2f} over the seeds",
+                  alternative_verdict=property_verdict(moves > 1e-6))
+
+
+# --- section 4 ----------------------------------------------------------------------------------
+def _in_ranges(ts) -> bool:
+    wp = ts.waypoints
+    return bool(ts.n_uavs == 500 and ts.n_samples == 201
+                and np.all((wp[:, 0, :2] >= 10) & (wp[:, 0, :2] <= 50))
+                and np.all(wp[:, [0, 2], 2] == 0)
+                and np.all((wp[:, 2, :2] >= 200) & (wp[:, 2, :2] <= 300))
+                and np.all((wp[:, 1, 2] >= 30) & (wp[:, 1, 2] <= 40)))
+
+
+def _data_claims(swarm, authors, z_note: str) -> list:
+    from ..data import minimum_jerk_trajectory
+
+    simulator = dict(
+        id="4-1", section="4", claim="The trajectories come from a UAV simulator built with "
+                                     "Simulink's UAV Toolbox",
+        kind="property", paper="Simulink UAV Toolbox simulator",
+        ours="the study cannot see which data the paper's runs used; its minjerk generator is "
+             "the authors' published pipeline (minjerkpolytraj through three waypoints)",
+        verdict=VERDICTS[2],
+        alternative_reading="the authors' published dataset",
+        rule="not determinable without the data the paper used: only the authors' file could "
+             "show what made it, and a main verdict never rests on an optional file",
+        evidence="chapter 1, The proof against the authors' dataset",
+        evidence_ref="doc:01_data_generation")
+    if authors is not None:
+        q, _ = minimum_jerk_trajectory(authors.waypoints, authors.time_points, authors.n_samples)
+        gap = float(np.abs(q - authors.positions).max())
+        simulator.update(
+            alternative_verdict=VERDICTS[1],
+            authors_data=f"contradicted by the published data: the published file is "
+                         f"minjerkpolytraj through three waypoints, to {gap:.0e} m over all "
+                         f"500 x 201 x 3 values, not a flight simulation. Caveat: the file is "
+                         f"dated 30 December 2024, seven months after arXiv v1 (May 2024), and "
+                         f"the authors' repository also holds a Simulink model and other "
+                         f"datasets, so the paper's runs may have used other data.")
+    else:
+        simulator["alternative_verdict"] = VERDICTS[2]
+    out = [_claim(**simulator)]
+    ranges = dict(
+        id="4-2", section="4",
+        claim="500 UAVs with 201 waypoints; start x, y in [10, 50], destination x, y in "
+              "[200, 300], z = 0 at both, maximum altitude in [30, 40]; split 70 / 15 / 15",
+        kind="property", paper="500 x 201, the ranges above",
+        ours=f"{swarm.n_uavs} x {swarm.n_samples}, every waypoint in the ranges",
+        verdict=property_verdict(_in_ranges(swarm)),
+        alternative_verdict=property_verdict(_in_ranges(swarm)),
+        alternative_reading="none: the study's generator draws from the stated ranges",
+        rule="the generated set has the stated size and every waypoint in the stated ranges",
+        evidence="chapter 1, The waypoints", evidence_ref="doc:01_data_generation")
+    if authors is not None:
+        ranges["authors_data"] = ("the published file has the same size and ranges"
+                                  if _in_ranges(authors) else
+                                  "the published file does not have the stated size and ranges")
+    out.append(_claim(**ranges))
+    out.append(_claim(
+        id="4-3", section="4",
+        claim="SMAPE, used with MSE, offers a better comparison in certain scenarios",
+        kind="property", paper="SMAPE beside MSE", ours=z_note, verdict=VERDICTS[2],
+        alternative_verdict=VERDICTS[2],
+        alternative_reading="none: an opinion, with no consequence stated that could be measured",
+        rule="not determinable: no measurable consequence is stated",
+        evidence="chapter 2, Why SMAPE is large for z", evidence_ref="ch2-smape-z"))
+    return out
+
+
+# --- section 4.1 --------------------------------------------------------------------------------
+def _cells(rows, authors_rows) -> tuple:
+    """The 48 cells of Tables 5-7 and the six table claims."""
+    cells, tables = [], []
+    for axis in "xyz":
+        results = {"mse": [], "smape": []}
+        for act in (*STANDARD, _ASG):
+            paper_mse, paper_smape = ACTIVATION_TABLES[axis][act]
+            mse = _values(rows, axis, act, "mse")
+            smape = _values(rows, axis, act, "smape")
+            literal = _values(rows, axis, act, "smape_with_near_zero")
+            vm = value_verdict(paper_mse, mse, "mse")
+            vs = smape_verdict(paper_smape, smape, paper_mse, mse, literal)
+            results["mse"].append(vm)
+            results["smape"].append(vs)
+            auth_m = auth_s = ""
+            if authors_rows is not None:
+                am = _values(authors_rows, axis, act, "mse")
+                asv = _values(authors_rows, axis, act, "smape")
+                if am.size:
+                    auth_m = (f"{value_verdict(paper_mse, am, 'mse')['verdict']}: "
+                              f"{stable_range(am)}")
+                    s = smape_verdict(paper_smape, asv, paper_mse, am)
+                    auth_s = (f"{s['verdict']}{' (accidental)' if s['accidental'] else ''}: "
+                              f"{stable_range(asv, percent=True)}")
+            name = NAMES[act]
+            table = _TABLES[axis]
+            cells.append(_claim(
+                id=f"4.1-{table[-1]}-mse-{act}", section=f"4.1, {table}", level="table cell",
+                claim=f"{table}: test MSE of {name} on {axis.upper()}", kind="value",
+                paper=f"{paper_mse:.3e}", ours=stable_range(mse),
+                verdict=vm["verdict"], alternative_verdict=vm["alternative_verdict"],
+                alternative_reading="the paper's run as one draw of ours: inside our range",
+                rule=f"inside our {_SEEDS_NOTE} and our median within a factor 10",
+                evidence="chapter 2, The comparison on the minjerk data",
+                evidence_ref="ch2-tables", authors_data=auth_m,
+                note=f"the paper's value sits at the {vm['percentile']:.0f}th percentile of ours"))
+            note = (f"accidental agreement: our MSE is {vs['mse_decades']:.1f} decades from the "
+                    f"paper's" if vs["accidental"] or vs["accidental_alternative"] else "")
+            cells.append(_claim(
+                id=f"4.1-{table[-1]}-smape-{act}", section=f"4.1, {table}", level="table cell",
+                claim=f"{table}: test SMAPE of {name} on {axis.upper()}", kind="value",
+                paper=f"{paper_smape:.2f} %", ours=stable_range(smape, percent=True)
+                + f"; with the near-zero terms {stable_range(literal, percent=True)}",
+                verdict=vs["verdict"], alternative_verdict=vs["alternative_verdict"],
+                alternative_reading="the literal formula, the near-zero targets kept",
+                rule=f"inside our {_SEEDS_NOTE} and our median within a factor 2, unless our "
+                     f"MSE is more than {ACCIDENT_DECADES:g} decades from the paper's "
+                     f"(an accidental agreement)",
+                evidence="chapter 2, Why SMAPE is large for z", evidence_ref="ch2-smape-z",
+                authors_data=auth_s, note=note))
+        for metric, vs in results.items():
+            n_main = sum(v["verdict"] == VERDICTS[0] for v in vs)
+            n_alt = sum(v["alternative_verdict"] == VERDICTS[0] for v in vs)
+            acc = sum(bool(v.get("accidental")) for v in vs)
+            table = _TABLES[axis]
+            tables.append(_claim(
+                id=f"4.1-{table[-1]}-{metric}", section=f"4.1, {table}",
+                claim=f"{table}: the test {metric.upper()} of the eight activations on "
+                      f"{axis.upper()}",
+                kind="value", paper="8 values",
+                ours=f"{n_main} of 8 reproduced"
+                     + (f"; {acc} SMAPE agreement(s) accidental" if acc else ""),
+                verdict=verdict(n_main == 8), alternative_verdict=verdict(n_alt == 8),
+                alternative_reading="each cell by its second reading"
+                                    f" ({n_alt} of 8 reproduced)",
+                rule="reproduced when every cell of the table is (the cells are listed "
+                     "below)",
+                evidence="chapter 2, The comparison on the minjerk data",
+                evidence_ref="ch2-tables"))
+    return cells, tables
+
+
+def _consistency(swarm) -> Claim:
+    from ..prediction.metrics import smape_upper_bound
+
+    ratios, worst = [], []
+    for axis in "xy":
+        for act in (*STANDARD, _ASG):
+            mse, smape = ACTIVATION_TABLES[axis][act]
+            ratios.append(smape / smape_upper_bound(mse, swarm.axis(axis)))
+            # any dataset in the paper's ranges: x, y >= 10 m everywhere
+            worst.append(smape / (200.0 * np.sqrt(mse) / 10.0))
+    ratios, worst = np.array(ratios), np.array(worst)
+    return _claim(
+        id="4.1-1", section="4.1, Tables 5 and 6",
+        claim="Each MSE and the SMAPE beside it describe the same test predictions (X and Y)",
+        kind="property", paper="16 pairs (MSE, SMAPE)",
+        ours=f"all {len(ratios)} SMAPEs exceed the largest their MSE allows on these "
+             f"positions, by {ratios.min():.1f}x to {ratios.max():.1e}x",
+        verdict=property_verdict(bool((ratios <= 1).all())),
+        alternative_verdict=property_verdict(bool((worst <= 1).all())),
+        alternative_reading=f"the bound for any dataset in the paper's ranges (x, y >= 10 m): "
+                            f"{int((worst > 1).sum())} of 16 still break it",
+        rule="SMAPE <= 200 % sqrt(MSE) sqrt(mean(1/y²)) must hold for every pair",
+        evidence="chapter 2, The paper's MSE and SMAPE do not fit together",
+        evidence_ref="ch2-bound")
+
+
+def _per_axis_claims(rows) -> list:
+    out = []
+    said = {"x": (("relu", "elliott"), "demonstrate the best performance", "substantially "
+                  "surpasses both"),
+            "y": (("swish", "elliott"), "exhibit very good performance", "outperforms them"),
+            "z": (("swish", "maxout"), "stand out with superior performance",
+                  "slightly surpasses these")}
+    for i, (axis, (pair, best_words, asg_words)) in enumerate(said.items()):
+        ours_best = _best(rows, axis, STANDARD, k=len(pair))
+        mat = seed_matrix(rows, axis, STANDARD)
+        paper = pd.Series({a: ACTIVATION_TABLES[axis][a][0] for a in STANDARD})
+        rho = spearman_interval(mat, paper)
+        out.append(_claim(
+            id=f"4.1-{2 + 2 * i}", section="4.1", claim=f"{axis.upper()}: among the standard "
+            f"activations, {_names(pair)} {best_words}",
+            kind="ranking", paper=_names(pair),
+            ours=f"our best two by median: {_names(ours_best)}",
+            verdict=ranking_verdict(ours_best, pair), alternative_verdict=rho["verdict"],
+            alternative_reading=f"Spearman's rho of the seven standard activations' ranking "
+                                f"with the paper's: {rho['rho']:+.2f} [{rho['low']:+.2f}, "
+                                f"{rho['high']:+.2f}] (95 % bootstrap interval)",
+            rule="our two best standard activations by median test MSE are the paper's two",
+            evidence="chapter 2, The ranking, ours against the paper's",
+            evidence_ref="ch2-ranking"))
+        comps = [comparison_verdict(_values(rows, axis, _ASG, "mse"),
+                                    _values(rows, axis, a, "mse")) for a in pair]
+        ratio = [float(np.median(_values(rows, axis, _ASG, "mse"))
+                       / np.median(_values(rows, axis, a, "mse"))) for a in pair]
+        out.append(_claim(
+            id=f"4.1-{3 + 2 * i}", section="4.1",
+            claim=f"{axis.upper()}: AdaptoSwelliGauss {asg_words}",
+            kind="comparison", paper=", ".join(
+                f"{ACTIVATION_TABLES[axis][_ASG][0]:.3e} against {NAMES[a]}'s "
+                f"{ACTIVATION_TABLES[axis][a][0]:.3e}" for a in pair),
+            ours="; ".join(f"median MSE {stable_number(r, floor=0)} times {NAMES[a]}'s, "
+                           f"lower in {c['share_better']:.0%} of seeds"
+                           for a, r, c in zip(pair, ratio, comps)),
+            verdict=verdict(all(c["verdict"] == VERDICTS[0] for c in comps)),
+            alternative_verdict=verdict(all(c["alternative_verdict"] == VERDICTS[0]
+                                            for c in comps)),
+            alternative_reading="the median alone",
+            rule=f"AdaptoSwelliGauss's test MSE lower than each of {_names(pair)}'s in the "
+                 f"median and in 80 % of the paired seeds",
+            evidence="chapter 2, The comparison on the minjerk data", evidence_ref="ch2-tables"))
+    return out
+
+
+def _mean_ranks(rows, activations) -> pd.DataFrame:
+    ranks = [seed_matrix(rows, a, activations).rank(axis=1) for a in "xyz"]
+    seeds = sorted(set.intersection(*(set(r.index) for r in ranks)))
+    return sum(r.loc[seeds] for r in ranks) / 3.0
+
+
+def _across_claims(rows, sensitivity: Optional[pd.DataFrame]) -> list:
+    three = ("relu", "swish", "elliott")
+    mean = _mean_ranks(rows, STANDARD)
+    ours_best = list(mean.median().sort_values(kind="stable").index[:3])
+    paper_rank = pd.Series({a: np.mean([pd.Series({b: ACTIVATION_TABLES[ax][b][0]
+                                                   for b in STANDARD}).rank()[a]
+                                        for ax in "xyz"]) for a in STANDARD})
+    rho = spearman_interval(mean, paper_rank)
+    out = [_claim(
+        id="4.1-8", section="4.1",
+        claim="Across all three coordinates, among the standard activations, ReLU, Swish and "
+              "Elliott give the best results",
+        kind="ranking", paper="ReLU, Swish and Elliott",
+        ours=f"our best three by mean rank over the axes: {_names(ours_best)}",
+        verdict=ranking_verdict(ours_best, three), alternative_verdict=rho["verdict"],
+        alternative_reading=f"Spearman's rho of the mean ranks with the paper's: "
+                            f"{rho['rho']:+.2f} [{rho['low']:+.2f}, {rho['high']:+.2f}]",
+        rule="our three best standard activations by the median over seeds of their rank "
+             "averaged over X, Y and Z are the paper's three",
+        evidence="chapter 2, The ranking, ours against the paper's", evidence_ref="ch2-ranking")]
+    comps, lowest = [], 0
+    for axis in "xyz":
+        others = [a for a in STANDARD]
+        comps += [comparison_verdict(_values(rows, axis, _ASG, "mse"),
+                                     _values(rows, axis, a, "mse")) for a in others]
+        lowest += int(_best(rows, axis, (*STANDARD, _ASG))[0] == _ASG)
+    n_main = sum(c["verdict"] == VERDICTS[0] for c in comps)
+    n_alt = sum(c["alternative_verdict"] == VERDICTS[0] for c in comps)
+    ranks = [int(seed_matrix(rows, a, (*STANDARD, _ASG)).median().rank()[_ASG]) for a in "xyz"]
+    note = ""
+    if sensitivity is not None and len(sensitivity):
+        held = []
+        for setting, sub in sensitivity.groupby("setting", sort=False):
+            for axis in sorted(set(sub["axis"])):
+                m = seed_matrix(sub, axis, (*STANDARD, _ASG)).median()
+                held.append(int(m.rank()[_ASG]))
+        note = (f"In the sensitivity grid (other hidden sizes, inputs, scaling, initialisation "
+                f"and epochs), AdaptoSwelliGauss ranks {min(held)} to {max(held)} of 8.")
+    out.append(_claim(
+        id="4.1-9", section="4.1 (and abstract, 1, 5)",
+        claim="AdaptoSwelliGauss consistently gives substantially better accuracy than all "
+              "the other activations, on every axis",
+        kind="comparison", paper="lowest MSE of the eight on X, Y and Z",
+        ours=f"lowest on {lowest} of 3 axes; its rank by median: "
+             + ", ".join(f"{a.upper()} {r} of 8" for a, r in zip("xyz", ranks))
+             + f"; it beats {n_main} of the 21 (axis, activation) pairs",
+        verdict=verdict(n_main == len(comps)), alternative_verdict=verdict(n_alt == len(comps)),
+        alternative_reading=f"the median alone ({n_alt} of 21)",
+        rule="AdaptoSwelliGauss's test MSE lower than every other activation's on every axis, "
+             "in the median and in 80 % of the paired seeds",
+        evidence="chapter 2, The ranking, ours against the paper's", evidence_ref="ch2-ranking",
+        note=note))
+    return out
+
+
+def _hyperparameter_claims(sweeps: Optional[pd.DataFrame],
+                           medians: Optional[pd.Series]) -> list:
+    paper = dict(ACTIVATION_HYPERPARAMETERS)
+    out = []
+    base = dict(id="4.1-10", section="4.1",
+                claim="The hyperparameters beta, alpha, scale and shift, 0.5, 0.14, 0.5 and 0.25, "
+                      "work best",
+                kind="comparison", paper="0.5, 0.14, 0.5, 0.25",
+                alternative_reading="the median alone",
+                rule="each of the paper's values gives a lower test MSE than every other value "
+                     "of its one-at-a-time sweep (axis X), in the median and in 80 % of the "
+                     "paired seeds",
+                evidence="chapter 3, Its hyperparameters", evidence_ref="ch3-hyperparameters")
+    if sweeps is None or not len(sweeps):
+        out.append(_claim(**base, ours="chapter 3's record is absent", verdict=VERDICTS[2],
+                          alternative_verdict=VERDICTS[2]))
+    else:
+        test = sweeps[sweeps["split"] == "test"]
+        main = alt = True
+        words = []
+        for p, v0 in paper.items():
+            sub = test[test["parameter"] == p]
+            if sub.empty:
+                continue
+            piv = sub.pivot_table(index="seed", columns="value", values="mse", aggfunc="first")
+            at = [c for c in piv.columns if np.isclose(c, v0)]
+            if not at:
+                continue
+            col = piv[at[0]]
+            med = piv.median()
+            rank = int((med < med[at[0]]).sum()) + 1
+            best = float(med.idxmin())
+            words.append(f"{p}: {v0:g} ranks {rank} of {len(med)}"
+                         + ("" if rank == 1 else f" ({best:g} is "
+                            f"{med[at[0]] / med.min():.2g} times lower)"))
+            for c in piv.columns:
+                if c == at[0]:
+                    continue
+                r = comparison_verdict(col.to_numpy(), piv[c].to_numpy())
+                main &= r["verdict"] == VERDICTS[0]
+                alt &= r["alternative_verdict"] == VERDICTS[0]
+        out.append(_claim(**base, ours="; ".join(words), verdict=verdict(main),
+                          alternative_verdict=verdict(alt)))
+    base = dict(id="4.1-11", section="4.1",
+                claim="These values are the median of the input to the activation functions",
+                kind="property", paper="0.5, 0.14, 0.5, 0.25 are the median of the input",
+                alternative_reading="alpha alone is that median (the authors' code switches at "
+                                    "the median of the net inputs)",
+                rule="each value within the 5-95 % range over seeds of the median hidden net "
+                     "input of the trained networks (the formula, axis X); three different "
+                     "numbers cannot all be one median",
+                evidence="chapter 3, The median of the input", evidence_ref="ch3-median")
+    if medians is None or not len(medians):
+        out.append(_claim(**base, ours="no trained networks measured", verdict=VERDICTS[2],
+                          alternative_verdict=VERDICTS[2]))
+    else:
+        lo, hi = (float(v) for v in np.percentile(medians, [5, 95], method="inverted_cdf"))
+
+        def inside(v):
+            return lo <= v <= hi
+
+        out.append(_claim(**base, ours=f"the median net input is {lo:+.2f} to {hi:+.2f} over "
+                                       f"{len(medians)} seeds",
+                          verdict=property_verdict(len(set(paper.values())) == 1
+                                                   and all(inside(v) for v in paper.values())),
+                          alternative_verdict=property_verdict(inside(paper["alpha"]))))
+    return out
+
+
+def prediction_claims(record: pd.DataFrame, swarm, *, ablations: Optional[pd.DataFrame] = None,
+                      authors=None, net_input_medians: Optional[pd.Series] = None) -> list:
+    """Every claim of sections 2, 3.2, 4 and 4.1, with its verdicts, and the 48 table cells.
+
+    Parameters
+    ----------
+    record : pandas.DataFrame
+        Chapter 2's record (``data/results/activation_comparison.csv``).
+    swarm : uavstudy.data.TrajectorySet
+        The study's dataset (the positions the SMAPE bound is computed on).
+    ablations : pandas.DataFrame, optional
+        Chapter 3's record (``data/results/adaptoswelligauss_ablations.csv``).
+    authors : uavstudy.data.TrajectorySet, optional
+        The authors' published dataset, for the ``authors_data`` column only.
+    net_input_medians : pandas.Series, optional
+        :func:`uavstudy.prediction.ablation_experiments.net_input_medians`.
+
+    Returns
+    -------
+    list of Claim
+        In the order of the paper's sections; the cells (``level='table cell'``) last.
+    """
+    rows = test_rows(record)
+    if rows.empty:
+        raise InputError("the record has no test rows of the minjerk dataset")
+    flight = test_rows(record, "flight")
+    authors_rows = test_rows(record, "authors") if authors is not None else None
+    if authors_rows is not None and authors_rows.empty:
+        authors_rows = None
+    sens = None
+    if "setting" in record.columns:
+        s = record[(record["dataset"] == "minjerk") & (record["split"] == "test")]
+        sens = s if s["setting"].nunique() > 1 else None
+    noise = sweeps = None
+    parts_note = "chapter 3's record is absent"
+    if ablations is not None and len(ablations):
+        noise = ablations[ablations["experiment"] == "noise"]
+        sweeps = ablations[ablations["experiment"] == "sweeps"]
+        parts = ablations[(ablations["experiment"] == "parts") & (ablations["split"] == "test")]
+        if len(parts):
+            beat = sum(bool(seed_matrix(parts, a, ("swish", "elliott", _ASG)).median()
+                            .drop(_ASG).max() < seed_matrix(parts, a, (_ASG,)).median()[_ASG])
+                       for a in "xyz")
+            parts_note = (f"each part alone (swish, Elliott) beats the whole function on "
+                          f"{beat} of 3 axes (chapter 3)")
+    z = rows[(rows["axis"] == "z") & (rows["activation"] == "tanh")]
+    z_note = (f"for tanh on z, SMAPE is {stable_range(z['smape_with_near_zero'], percent=True)} "
+              f"with the targets below 1e-9 m and {stable_range(z['smape'], percent=True)} "
+              f"without them, for errors of micrometres")
+    claims = [_table1(rows, flight)]
+    claims += _shape_claims(noise, parts_note)
+    claims.append(_alpha_claim(net_input_medians))
+    claims += _data_claims(swarm, authors, z_note)
+    cells, tables = _cells(rows, authors_rows)
+    claims.append(_consistency(swarm))
+    claims += _per_axis_claims(rows)
+    claims += _across_claims(rows, sens)
+    claims += _hyperparameter_claims(sweeps, net_input_medians)
+    claims += tables
+    return claims + cells
