@@ -17,11 +17,18 @@ def swarm():
 
 
 def test_the_parts_are_what_they_say():
-    parts = ablation_parts()
+    parts = ablation_parts("offset")
     assert list(parts) == list(ABLATION_PARTS)
     assert [f.name for f in parts.values()] == list(ABLATION_PARTS)
     assert parts["adaptoswelligauss_continuous"].join == "offset"
     assert ablation_parts("scale")["adaptoswelligauss_continuous"].join == "scale"
+    both = ablation_parts()
+    assert list(both) == [*ABLATION_PARTS, "adaptoswelligauss_continuous_scale"]
+    assert both["adaptoswelligauss_continuous_scale"].join == "scale"
+    # the scale join keeps the formula's limit 0 for large x; the offset join moves it
+    far = np.array([40.0])
+    assert both["adaptoswelligauss_continuous_scale"](far)[0] == pytest.approx(0, abs=1e-12)
+    assert abs(both["adaptoswelligauss_continuous"](far)[0]) > 0.01
     assert CODED_VARIANTS[0] == "adaptoswelligauss" and len(CODED_VARIANTS) == 5
 
 

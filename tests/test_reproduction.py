@@ -49,11 +49,32 @@ def test_value_rule_needs_the_range_and_the_median():
 
 def test_the_range_is_of_observed_values():
     # five seeds spread over decades: the range is [smallest, largest], not interpolated
-    v = value_verdict(1e-20, [1e-26, 2e-13, 3e-12, 4e-9, 5e-9], "mse")
-    assert (v["p5"], v["p95"]) == (1e-26, 5e-9) and v["in_range"]
+    v = value_verdict(2e-11, [1e-11, 2e-9, 3e-8, 4e-6, 5e-6], "mse")
+    assert (v["p5"], v["p95"]) == (1e-11, 5e-6) and v["in_range"]
     # twenty swarms: one value left out at each end
     v = value_verdict(7, list(range(20)), "count")
     assert (v["p5"], v["p95"]) == (0, 18)
+
+
+def test_mses_below_the_rounding_floor_are_read_as_the_floor():
+    from uavstudy.reproduction import ROUNDING_FLOOR_M2, best_of
+
+    assert ROUNDING_FLOOR_M2 == 1e-12
+    # ours at rounding level, the paper's above the floor: compared as 1e-12
+    v = value_verdict(5e-12, [1e-26, 3e-20, 2e-18, 4e-22, 1e-25], "mse")
+    assert v["median"] == 1e-12 and v["verdict"] == "not reproduced"  # outside [1e-12, 1e-12]
+    v = value_verdict(5e-12, [1e-26, 3e-20, 2e-18, 4e-22, 2e-11], "mse")
+    assert v["verdict"] == "reproduced"  # inside [1e-12, 2e-11], median within a factor 10
+    # both below the floor: cannot be told apart
+    v = value_verdict(2e-13, [8e-15, 1e-16, 3e-14, 2e-15, 9e-13], "mse")
+    assert v["verdict"] == v["alternative_verdict"] == "not determinable"
+    # rankings tie below the floor; the paper's set must then be among the tied
+    meds = pd.Series({"relu": 2e-26, "maxout": 1.5e-20, "swish": 8e-15, "elliott": 3e-6})
+    assert best_of(meds, 2) == ["relu", "maxout", "swish"]
+    assert ranking_verdict(best_of(meds, 2), ("relu", "swish")) == "reproduced"
+    assert ranking_verdict(best_of(meds, 2), ("relu", "elliott")) == "not reproduced"
+    # counts are never clipped
+    assert value_verdict(0, [0, 0, 0], "count")["verdict"] == "reproduced"
 
 
 def test_value_rule_with_one_value_is_the_tolerance():

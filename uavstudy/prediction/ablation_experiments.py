@@ -20,7 +20,7 @@ from typing import Any, Iterable, Mapping, Optional
 
 import numpy as np
 
-from .._checks import InputError, real
+from .._checks import InputError, choice, real
 from ..data.convert import Trajectories
 from ..data.trajectory_set import TrajectorySet
 from ..paper import ACTIVATION_HYPERPARAMETERS
@@ -39,21 +39,31 @@ ABLATION_PARTS = ("swish", "elliott", "elliott_gauss", "adaptoswelligauss",
 CODED_VARIANTS = tuple(ADAPTOSWELLIGAUSS_VARIANTS)
 
 
-def ablation_parts(join: str = "offset") -> dict:
+def ablation_parts(join: str = "both") -> dict:
     """The functions of the ablation, by name: :data:`ABLATION_PARTS` as instances.
 
     Parameters
     ----------
-    join : {'offset', 'scale'}
-        How the continuous variant meets swish at ``alpha``.
+    join : {'both', 'offset', 'scale'}
+        How the continuous variant meets swish at ``alpha``: its upper branch
+        shifted (``'offset'``, which also moves its limit for large x from 0 to
+        the gap) or rescaled (``'scale'``, which keeps the limit 0, so that only
+        the continuity changes); ``'both'`` gives the two, the second under
+        ``'adaptoswelligauss_continuous_scale'``.
 
     Examples
     --------
-    >>> list(ablation_parts("scale"))[-1], ablation_parts("scale")[ABLATION_PARTS[-1]].join
-    ('adaptoswelligauss_continuous', 'scale')
+    >>> list(ablation_parts())[-2:]
+    ['adaptoswelligauss_continuous', 'adaptoswelligauss_continuous_scale']
+    >>> ablation_parts("scale")["adaptoswelligauss_continuous"].join
+    'scale'
     """
+    join = choice(join, "join", ("both", "offset", "scale"))
     parts = {name: get_activation(name) for name in ABLATION_PARTS}
-    parts["adaptoswelligauss_continuous"] = ContinuousAdaptoSwelliGauss(join=join)
+    parts["adaptoswelligauss_continuous"] = ContinuousAdaptoSwelliGauss(
+        join="scale" if join == "scale" else "offset")
+    if join == "both":
+        parts["adaptoswelligauss_continuous_scale"] = ContinuousAdaptoSwelliGauss(join="scale")
     return parts
 
 

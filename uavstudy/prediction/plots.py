@@ -1,7 +1,9 @@
 """Figures of chapters 2 and 3: activations, the network, training curves, comparisons, sweeps.
 
 Every function imports matplotlib only when called, so the rest of
-:mod:`uavstudy.prediction` imports without it.
+:mod:`uavstudy.prediction` imports without it. The figures are drawn for the
+book's column: at most three panels a row, at most about 8 inches wide, with
+the fonts of :func:`book_style` (readable at the width the book shows them).
 """
 from __future__ import annotations
 
@@ -16,15 +18,35 @@ from .activations import (ADAPTOSWELLIGAUSS_VARIANTS, PAPER_ACTIVATIONS, AdaptoS
 
 __all__ = [
     "ABLATION_LABELS",
+    "BOOK_STYLE",
+    "book_style",
     "draw_network",
     "label",
     "plot_activations",
     "plot_functions",
+    "plot_jump_zoom",
     "plot_metric_comparison",
+    "plot_noise_control",
+    "plot_seed_spread",
+    "plot_sensitivity",
+    "plot_smape_terms",
+    "plot_stops",
     "plot_sweeps",
     "plot_training_record",
     "plot_variants_on_matrix",
 ]
+
+#: Matplotlib settings of the book's figures: 150 dpi, fonts readable at the column's width.
+BOOK_STYLE = {"figure.dpi": 150, "savefig.dpi": 150, "font.size": 11, "axes.titlesize": 11,
+              "axes.labelsize": 11, "xtick.labelsize": 10, "ytick.labelsize": 10,
+              "legend.fontsize": 9.5, "figure.titlesize": 12}
+
+
+def book_style() -> None:
+    """Apply :data:`BOOK_STYLE` to matplotlib (the chapters call it once, after the imports)."""
+    import matplotlib as mpl
+
+    mpl.rcParams.update(BOOK_STYLE)
 
 #: Display names of chapter 3's functions (the ablation's parts and the coded variants).
 ABLATION_LABELS = {
@@ -32,7 +54,8 @@ ABLATION_LABELS = {
     "elliott": "Elliott alone",
     "elliott_gauss": "Elliott x Gaussian alone",
     "adaptoswelligauss": "AdaptoSwelliGauss (formula)",
-    "adaptoswelligauss_continuous": "continuous variant (ours)",
+    "adaptoswelligauss_continuous": "continuous, offset join (ours)",
+    "adaptoswelligauss_continuous_scale": "continuous, scale join (ours)",
     "adaptoswelligauss_median": "median switch",
     "adaptoswelligauss_beta014": "sigma(0.14 x) in swish",
     "adaptoswelligauss_index": "index, not value",
@@ -71,9 +94,9 @@ def plot_activations(names: Iterable[str] = PAPER_ACTIVATIONS, x: Any = None,
     x = np.linspace(-4.0, 4.0, 801) if x is None else np.asarray(x, dtype=float)
     names = list(names)
     if axes is None:
-        cols = 4
+        cols = 3
         rows = -(-len(names) // cols)
-        fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, 2.4 * rows), squeeze=False,
+        fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.3 * rows), squeeze=False,
                                  constrained_layout=True)
     else:
         fig = np.ravel(axes)[0].figure
@@ -100,12 +123,11 @@ def plot_activations(names: Iterable[str] = PAPER_ACTIVATIONS, x: Any = None,
             ax.plot(x, y, color="C0", label="f(x)")
             ax.plot(x, dy, color="C1", ls="--", label="f'(x)")
         ax.axhline(0, color="0.85", lw=0.8, zorder=0)
-        ax.set_title(label(name), fontsize=10)
-        ax.set_xlabel("x", fontsize=8)
-        ax.tick_params(labelsize=8)
+        ax.set_title(label(name))
+        ax.set_xlabel("net input x")
     for ax in flat[len(names):]:
         ax.set_visible(False)
-    flat[0].legend(fontsize=8, loc="upper left")
+    flat[0].legend(loc="upper left")
     return fig
 
 
@@ -149,15 +171,15 @@ def draw_network(n_inputs: int = 3, hidden: int = 15, n_outputs: int = 201,
     names = list(input_labels)[:n_inputs] + [f"input {i + 1}"
                                              for i in range(len(input_labels), n_inputs)]
     for y, text in zip(pos[0], names):
-        ax.text(-0.08, y, text, ha="right", va="center", fontsize=9)
+        ax.text(-0.08, y, text, ha="right", va="center", fontsize=11)
     for y, k in zip(pos[2], out_idx):
-        ax.text(2.08, y, f"t = {k} s", ha="left", va="center", fontsize=8)
+        ax.text(2.08, y, f"t = {k} s", ha="left", va="center", fontsize=10)
     if shown < n_outputs:
         gap_y = np.linspace(1.0, 0.0, shown + 1)[top]
         ax.text(2.0, gap_y, "...", ha="center", va="center", fontsize=14)
-    ax.text(0.0, 1.1, f"input layer\n{n_inputs} values", ha="center", fontsize=9)
-    ax.text(1.0, 1.1, f"hidden layer\n{hidden} neurons, {activation}", ha="center", fontsize=9)
-    ax.text(2.0, 1.1, f"output layer\n{n_outputs} linear neurons", ha="center", fontsize=9)
+    ax.text(0.0, 1.1, f"input layer\n{n_inputs} values", ha="center", fontsize=11)
+    ax.text(1.0, 1.1, f"hidden layer\n{hidden} neurons, {activation}", ha="center", fontsize=11)
+    ax.text(2.0, 1.1, f"output layer\n{n_outputs} linear neurons", ha="center", fontsize=11)
     ax.set_xlim(-0.6, 2.5)
     ax.set_ylim(-0.08, 1.25)
     ax.axis("off")
@@ -182,8 +204,9 @@ def plot_training_record(record: Any, ax: Any = None, title: str = "") -> Any:
     ax.axvline(record.best_epoch, color="0.5", ls=":", lw=1)
     ax.set_xlabel("epoch")
     ax.set_ylabel(f"MSE ({unit})")
-    ax.set_title(f"{title}\nbest epoch {record.best_epoch}: {record.stop_reason}", fontsize=9)
-    ax.legend(fontsize=8)
+    ax.set_title(f"{title}\nbest epoch {record.best_epoch}: {record.stop_reason}",
+                 fontsize="medium")
+    ax.legend(fontsize="small")
     return ax
 
 
@@ -214,12 +237,12 @@ def plot_metric_comparison(summary: Any, metric: str = "mse", ax: Any = None,
     if f"paper_{metric}" in summary:
         ax.plot(summary[f"paper_{metric}"].to_numpy(), y, "s", color="C3", mfc="none",
                 label="paper")
-    ax.set_yticks(y, [label(n) for n in names], fontsize=8)
+    ax.set_yticks(y, [label(n) for n in names])
     ax.invert_yaxis()
     ax.set_xscale("log")
     ax.set_xlabel("test MSE (m$^2$)" if metric == "mse" else "test SMAPE (%)")
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
+    ax.set_title(title)
+    ax.legend()
     return ax
 
 
@@ -264,10 +287,14 @@ def plot_functions(activations: Union[Iterable[Any], Mapping[str, Any]], x: Any 
     acts = _named(activations)
     labels = labels or {}
     if axes is None:
-        fig, axes = plt.subplots(1, len(acts), figsize=(2.9 * len(acts), 2.6), squeeze=False,
+        cols = min(3, len(acts))
+        rows = -(-len(acts) // cols)
+        fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.5 * rows), squeeze=False,
                                  constrained_layout=True, sharey=True)
     else:
         fig = np.ravel(axes)[0].figure
+    for ax in np.ravel(axes)[len(acts):]:
+        ax.set_visible(False)
     for ax, (name, f) in zip(np.ravel(axes), acts.items()):
         alpha = getattr(f, "alpha", None)
         _plot_branches(ax, f, x, alpha, color="C0", label="f(x)")
@@ -280,10 +307,9 @@ def plot_functions(activations: Union[Iterable[Any], Mapping[str, Any]], x: Any 
                         label="f'(x)" if part[0] else None)
             ax.axvline(alpha, color="0.7", lw=0.8)
         ax.axhline(0, color="0.85", lw=0.8, zorder=0)
-        ax.set_title(labels.get(name, name), fontsize=9)
-        ax.set_xlabel("x", fontsize=8)
-        ax.tick_params(labelsize=8)
-    np.ravel(axes)[0].legend(fontsize=8, loc="upper left")
+        ax.set_title(labels.get(name, name), fontsize="medium")
+        ax.set_xlabel("net input x")
+    np.ravel(axes)[0].legend(loc="upper left")
     return fig
 
 
@@ -308,10 +334,14 @@ def plot_sweeps(summary: Any, paper: Mapping[str, float] = ACTIVATION_HYPERPARAM
 
     parameters = list(dict.fromkeys(summary.index.get_level_values("parameter")))
     if axes is None:
-        fig, axes = plt.subplots(1, len(parameters), figsize=(3.3 * len(parameters), 2.9),
-                                 squeeze=False, constrained_layout=True, sharey=True)
+        cols = min(2, len(parameters))
+        rows = -(-len(parameters) // cols)
+        fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.9 * rows), squeeze=False,
+                                 constrained_layout=True, sharey=True)
     else:
         fig = np.ravel(axes)[0].figure
+    for ax in np.ravel(axes)[len(parameters):]:
+        ax.set_visible(False)
     for ax, p in zip(np.ravel(axes), parameters):
         s = summary.xs(p, level="parameter").sort_index()
         v = s.index.to_numpy(dtype=float)
@@ -321,11 +351,10 @@ def plot_sweeps(summary: Any, paper: Mapping[str, float] = ACTIVATION_HYPERPARAM
                     fmt="o-", color="C0", ms=4, capsize=2)
         if p in paper:
             ax.axvline(paper[p], color="C3", ls=":", label=f"paper: {paper[p]:g}")
-            ax.legend(fontsize=8)
+            ax.legend()
         ax.set_yscale("log")
-        ax.set_xlabel(p)
-        ax.set_title(f"sweep of {p}", fontsize=9)
-    np.ravel(axes)[0].set_ylabel("test MSE (m$^2$)" if metric == "mse" else f"test {metric}")
+        ax.set_xlabel(f"{p} (the others at the paper's values)")
+        ax.set_ylabel("test MSE (m$^2$)" if metric == "mse" else f"test {metric}")
     return fig
 
 
@@ -350,21 +379,23 @@ def plot_variants_on_matrix(n: Any, variants: Iterable[str] = tuple(ADAPTOSWELLI
     names = list(variants)
     formula = AdaptoSwelliGauss()
     x = np.linspace(n.min(), n.max(), 801)
-    fig = plt.figure(figsize=(3.0 * len(names), 5.6), constrained_layout=True)
-    grid = fig.add_gridspec(2, len(names))
+    cols = 3
+    rows = -(-len(names) // cols)
+    fig = plt.figure(figsize=(7.8, 2.6 * rows + 2.8), constrained_layout=True)
+    grid = fig.add_gridspec(rows + 1, cols)
     flat = n.ravel(order="F")
     for k, name in enumerate(names):
-        ax = fig.add_subplot(grid[0, k])
+        ax = fig.add_subplot(grid[k // cols, k % cols])
         f = get_activation(name)
         a = f.forward(n, derivative=False)[0].ravel(order="F")
         _plot_branches(ax, formula, x, formula.alpha, color="0.6", lw=1)
         ax.plot(flat, a, ".", ms=1.5, color="C0")
         if getattr(f, "threshold", None) == "median":  # median(median(n)): neurons, then samples
             ax.axvline(float(np.median(np.median(n, axis=0))), color="C3", ls=":", lw=1)
-        ax.set_title((labels or {}).get(name, name), fontsize=9)
-        ax.set_xlabel("net input", fontsize=8)
-        ax.tick_params(labelsize=8)
-    ax = fig.add_subplot(grid[1, :])
+        ax.set_title((labels or {}).get(name, name), fontsize="medium")
+        ax.set_xlabel("net input")
+        ax.set_ylabel("output")
+    ax = fig.add_subplot(grid[rows, :])
     idx = np.arange(1, shown_index + 1)
     index_variant = get_activation("adaptoswelligauss_index")
     ax.plot(idx, index_variant.forward(n, derivative=False)[0].ravel(order="F")[:shown_index],
@@ -375,5 +406,247 @@ def plot_variants_on_matrix(n: Any, variants: Iterable[str] = tuple(ADAPTOSWELLI
             ms=4, color="C3", label="x if x <= alpha else 0")
     ax.set_xlabel("linear index i of the element (column-major, 1-based)")
     ax.set_ylabel("output")
-    ax.legend(fontsize=8, ncol=3)
+    ax.legend(ncol=3, fontsize="small")
+    return fig
+
+
+# --- chapter 2: spread over seeds, how trainings end, SMAPE terms, sensitivity ------------------
+def plot_seed_spread(results: Any, axes: Sequence[str] = ("x", "y", "z"),
+                     activations: Optional[Sequence[str]] = None, split: str = "test",
+                     floor: Optional[float] = None, paper: bool = True) -> Any:
+    """Every seed's test MSE per activation, one panel per axis (stacked), beside the paper's.
+
+    Dots are the seeds, the bar our median, the red square the paper's value
+    (Tables 5-7), the dashed line the linear least-squares map's median, and
+    the grey band the rounding floor below which digits change with the
+    machine.
+
+    Parameters
+    ----------
+    results : pandas.DataFrame
+        Tidy rows of :func:`uavstudy.prediction.run_grid`.
+    axes : sequence of {'x', 'y', 'z'}
+    activations : sequence of str, optional
+        Rows, top to bottom (default: the networks of ``results``).
+    floor : float, optional
+        The rounding floor, m^2 (default
+        :data:`uavstudy.prediction.summaries.ROUNDING_FLOOR_M2`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    from ..paper import ACTIVATION_TABLES
+    from .summaries import ROUNDING_FLOOR_M2
+
+    floor = ROUNDING_FLOOR_M2 if floor is None else floor
+    rows = results[results["split"] == split]
+    if activations is None:
+        activations = [a for a in dict.fromkeys(rows["activation"]) if a != "linear"]
+    fig, panels = plt.subplots(len(axes), 1, figsize=(7.6, 2.9 * len(axes)), squeeze=False,
+                               sharex=True, constrained_layout=True)
+    y = np.arange(len(activations))
+    for ax, axis in zip(panels[:, 0], axes):
+        sub = rows[rows["axis"] == axis]
+        lo = max(float(sub["mse"].min()) / 3, 1e-30)
+        ax.axvspan(lo, floor, color="0.92", zorder=0, label="below the rounding floor")
+        for k, act in enumerate(activations):
+            v = sub.loc[sub["activation"] == act, "mse"].to_numpy()
+            ax.plot(v, np.full(v.size, k), "o", color="C0", ms=4, alpha=0.7,
+                    label="one seed" if k == 0 else None)
+            if v.size:
+                ax.plot([np.median(v)] * 2, [k - 0.3, k + 0.3], color="C0", lw=2.5,
+                        label="median" if k == 0 else None)
+            if paper and act in ACTIVATION_TABLES[axis]:
+                ax.plot(ACTIVATION_TABLES[axis][act][0], k, "s", color="C3", mfc="none", ms=7,
+                        mew=1.5, label="paper" if k == 0 else None)
+        lin = sub.loc[sub["activation"] == "linear", "mse"]
+        if len(lin):
+            ax.axvline(float(np.median(lin)), color="0.3", ls="--", lw=1,
+                       label="linear map (median)")
+        ax.set_yticks(y, [label(a) for a in activations])
+        ax.invert_yaxis()
+        ax.set_xscale("log")
+        ax.set_title(f"{axis.upper()}: test MSE of each trained network")
+    panels[-1, 0].set_xlabel("test MSE (m$^2$)")
+    panels[0, 0].legend(loc="lower right", fontsize="small", ncol=2)
+    return fig
+
+
+_STOP_MARKERS = {"Maximum epoch reached.": ("o", "C0"), "Validation stop.": ("s", "C2"),
+                 "Minimum gradient reached.": ("^", "C1"), "Maximum MU reached.": ("x", "C3")}
+
+
+def plot_stops(results: Any, activations: Optional[Sequence[str]] = None,
+               split: str = "test") -> Any:
+    """Epochs run by every training, per activation and axis, marked by the rule that stopped it.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    rows = results[(results["split"] == split) & (results["activation"] != "linear")]
+    if activations is None:
+        activations = list(dict.fromkeys(rows["activation"]))
+    axes = list(dict.fromkeys(rows["axis"]))
+    fig, ax = plt.subplots(figsize=(7.8, 3.6), constrained_layout=True)
+    seen = set()
+    width = 0.25
+    for k, act in enumerate(activations):
+        for j, axis in enumerate(axes):
+            sub = rows[(rows["activation"] == act) & (rows["axis"] == axis)]
+            for reason, group in sub.groupby("stop_reason"):
+                marker, colour = _STOP_MARKERS.get(reason, ("d", "0.4"))
+                x = k + (j - (len(axes) - 1) / 2) * width
+                ax.plot(np.full(len(group), x), group["epochs"], marker, color=colour,
+                        ms=5, mfc="none" if marker != "x" else colour,
+                        label=reason.rstrip(".") if reason not in seen else None)
+                seen.add(reason)
+    ax.set_xticks(np.arange(len(activations)), [label(a) for a in activations], rotation=30,
+                  ha="right")
+    ax.set_yscale("log")
+    ax.set_ylabel("epochs run")
+    ax.set_title("How each training ended (per activation: X, Y, Z from left to right)")
+    ax.legend(fontsize="small", ncol=2, loc="lower left")
+    return fig
+
+
+def plot_smape_terms(times: Any, targets: Any, predictions: Any,
+                     zero_tolerance: Optional[float] = None) -> Any:
+    """The SMAPE terms of one network, averaged over the test UAVs at each sample time.
+
+    Targets below the tolerance (they leave SMAPE) are drawn in red: the
+    landing residue of about 1e-12 m, which the literal formula counts as
+    (almost) 200 %.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    from .metrics import ZERO_TOLERANCE_M
+
+    tol = ZERO_TOLERANCE_M if zero_tolerance is None else zero_tolerance
+    t = np.asarray(times, dtype=float)
+    y, p = np.asarray(targets, dtype=float), np.asarray(predictions, dtype=float)
+    den = np.abs(y) + np.abs(p)
+    terms = np.divide(200 * np.abs(y - p), den, out=np.full(y.shape, np.nan), where=den > 0)
+    near = np.abs(y) < tol
+    kept = np.where(near, np.nan, terms)
+    left = np.where(near, terms, np.nan)
+    with np.errstate(all="ignore"):
+        mk = np.array([np.nanmean(c) if np.isfinite(c).any() else np.nan for c in kept.T])
+        ml = np.array([np.nanmean(c) if np.isfinite(c).any() else np.nan for c in left.T])
+    fig, ax = plt.subplots(figsize=(7.4, 3.4), constrained_layout=True)
+    ax.semilogy(t, mk, ".", ms=4, color="C0", label="terms SMAPE keeps")
+    ax.semilogy(t, ml, "o", ms=6, color="C3", mfc="none",
+                label=f"targets below {tol:.0e} m (left out)")
+    ax.set_xlabel("sample time t (s)")
+    ax.set_ylabel("SMAPE term, mean over test UAVs (%)")
+    ax.set_title("z, one network: where SMAPE comes from")
+    ax.legend(fontsize="small")
+    return fig
+
+
+def plot_sensitivity(table: Any) -> Any:
+    """The sensitivity of the comparison to the open decisions: rank of AdaptoSwelliGauss and rho.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`uavstudy.reproduction.sensitivity_summary`: one row per setting
+        with ``asg_rank``, ``rho``, ``rho_low``, ``rho_high``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    names = list(table.index)
+    y = np.arange(len(names))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7.8, 0.5 * len(names) + 1.6), sharey=True,
+                               constrained_layout=True)
+    a.plot(table["asg_rank"], y, "o", color="C3")
+    a.set_xlim(0.5, 8.5)
+    a.set_xticks(range(1, 9))
+    a.set_xlabel("rank of AdaptoSwelliGauss (1 = best of 8)")
+    b.errorbar(table["rho"], y, xerr=[table["rho"] - table["rho_low"],
+                                      table["rho_high"] - table["rho"]],
+               fmt="o", color="C0", capsize=3)
+    b.axvline(0, color="0.5", lw=0.8)
+    b.set_xlim(-1.05, 1.05)
+    b.set_xlabel("Spearman's rho with the paper's ranking")
+    a.set_yticks(y, names)
+    a.invert_yaxis()
+    return fig
+
+
+def plot_noise_control(table: Any, floor: Optional[float] = None) -> Any:
+    """Clean-target test MSE against the noise level, per function (median and range over seeds).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows of the noise experiment, split ``test_clean``: ``noise``,
+        ``activation``, ``seed``, ``mse``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    levels = sorted(v for v in table["noise"].unique() if v > 0)
+    fig, ax = plt.subplots(figsize=(7.2, 4.0), constrained_layout=True)
+    for k, (name, sub) in enumerate(table.groupby("activation", sort=False)):
+        g = sub[sub["noise"] > 0].groupby("noise")["mse"]
+        med, lo, hi = g.median(), g.min(), g.max()
+        shift = 1 + 0.04 * (k - 1.5)
+        ax.errorbar(np.asarray(levels) * shift, med[levels], yerr=[med[levels] - lo[levels],
+                                                                  hi[levels] - med[levels]],
+                    fmt="o-", capsize=3, color=f"C{k}", label=ABLATION_LABELS.get(name, name))
+    ax.loglog(levels, np.asarray(levels) ** 2, ":", color="0.5", label="sigma² (the noise itself)")
+    ax.set_xticks(levels, [f"{v:g}" for v in levels])
+    ax.minorticks_off()
+    ax.set_xlabel("noise added to the training targets, sigma (m)")
+    ax.set_ylabel("test MSE against clean targets (m$^2$)")
+    ax.legend(fontsize="small")
+    return fig
+
+
+# --- chapter 3: the jump, close up ---------------------------------------------------------------
+def plot_jump_zoom(activations: Mapping[str, Any], at: float, half_width: float = 0.06,
+                   labels: Optional[Mapping[str, str]] = None) -> Any:
+    """The functions near ``at`` (alpha), each on its own y-range, so a jump of 0.01 shows.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    acts = _named(activations)
+    cols = min(3, len(acts))
+    rows = -(-len(acts) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.6 * rows), squeeze=False,
+                             constrained_layout=True)
+    x = np.linspace(at - half_width, at + half_width, 2001)
+    for ax in np.ravel(axes)[len(acts):]:
+        ax.set_visible(False)
+    for ax, (name, f) in zip(np.ravel(axes), acts.items()):
+        _plot_branches(ax, f, x, at, color="C0")
+        left, right = float(f(np.array([at]))[0]), float(f(np.array([np.nextafter(at, 1)]))[0])
+        ax.plot([at], [left], "o", color="C0", ms=5)
+        ax.plot([at], [right], "o", color="C0", ms=5, mfc="white")
+        ax.axvline(at, color="0.7", lw=0.8)
+        ax.set_title(f"{(labels or {}).get(name, name)}\njump {right - left:+.4f}",
+                     fontsize="medium")
+        ax.set_xlabel("net input x")
+    np.ravel(axes)[0].set_ylabel("f(x)")
     return fig

@@ -14,11 +14,14 @@ from .._checks import InputError, choice
 from .experiments import AXES, CLEAN_TEST, SPLITS
 from .metrics import METRICS
 
-__all__ = ["ROUNDING_FLOOR_M2", "aggregate_over_seeds", "format_summary", "noise_table", "ranking",
-           "stable_number", "stable_range", "summary_table"]
+__all__ = ["LINEAR_FLOOR_M2", "ROUNDING_FLOOR_M2", "aggregate_over_seeds", "format_summary",
+           "noise_table", "ranking", "short_table", "stable_number", "stable_range",
+           "summary_table"]
 
-#: MSEs below this (m^2) are rounding level: shown as "< 1e-20", whose digits vary by machine.
-ROUNDING_FLOOR_M2 = 1e-20
+#: The rounding floor of a trained network's test MSE (m^2). Below it the result changes when
+#: the data change in their last bit (chapter 2 shows it), so it varies from one machine's
+#: floating-point library to another's: shown as "< 1e-12", compared as "at most 1e-12".
+ROUNDING_FLOOR_M2 = 1e-12
 
 
 def aggregate_over_seeds(results: Any, by: Sequence[str] = ("activation",),
@@ -154,14 +157,15 @@ def stable_number(value: Any, floor: float = ROUNDING_FLOOR_M2, digits: int = 2,
                   unit: str = "") -> str:
     """A number in a form that does not change with the machine's floating-point library.
 
-    Values below ``floor`` (rounding level after a long training, whose digits
-    differ between BLAS builds) read ``"< floor"``; others get ``digits``
-    significant digits in scientific notation. NaN reads ``"n/a"``.
+    Values below ``floor`` (:data:`ROUNDING_FLOOR_M2` by default: a trained
+    network's MSE there changes with the last bit of the data) read
+    ``"< floor"``; others get ``digits`` significant digits in scientific
+    notation. NaN reads ``"n/a"``.
 
     Examples
     --------
     >>> stable_number(2.2430017e-26), stable_number(3.0612e-06), stable_number(float("nan"))
-    ('< 1e-20', '3.1e-06', 'n/a')
+    ('< 1e-12', '3.1e-06', 'n/a')
     >>> stable_number(0.1357, floor=0, unit=" %")
     '1.4e-01 %'
     """
@@ -184,7 +188,7 @@ def stable_range(values: Any, floor: float = ROUNDING_FLOOR_M2, digits: int = 2,
     Examples
     --------
     >>> stable_range([1e-26, 2e-13, 3e-12, 4e-9, 5e-9])
-    '3.0e-12 [< 1e-20, 5.0e-09]'
+    '3.0e-12 [< 1e-12, 5.0e-09]'
     >>> stable_range([0.13, 0.15, 0.2], percent=True)
     '0.15 % [0.13, 0.2]'
     """
@@ -199,3 +203,53 @@ def stable_range(values: Any, floor: float = ROUNDING_FLOOR_M2, digits: int = 2,
         return f"{f(med)} % [{f(lo)}, {f(hi)}]"
     f = (lambda x: stable_number(x, floor, digits))
     return f"{f(med)} [{f(lo)}, {f(hi)}]"
+
+
+#: The linear least-squares map on ``minjerk`` data fits to rounding level of the positions
+#: themselves, far below any network: it is stated as below this (m^2).
+LINEAR_FLOOR_M2 = 1e-20
+
+
+def short_table(results: Any, axis: str, split: str = "test", paper: bool = True) -> Any:
+    """The numbers that carry chapter 2's argument for one axis, in a form that stays put.
+
+    One row per activation (the linear map last): our median test MSE, the
+    paper's, how many decades ours lies from the paper's, and ours as a
+    multiple of the linear map's. Values below the rounding floor read
+    ``"< 1e-12"``; a linear map below :data:`LINEAR_FLOOR_M2` gives a lower
+    bound on the multiple (``"> 1e12"``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the activations' display names; every value a string.
+    """
+    import pandas as pd
+
+    from .plots import label
+
+    s = summary_table(results, axis, split, paper=paper)
+    lin = float(s.loc["linear", "mse_median"]) if "linear" in s.index else float("nan")
+    rows = {}
+    for act, r in s.iterrows():
+        med = float(r["mse_median"])
+        row = {"median test MSE (m²)": stable_number(med, floor=LINEAR_FLOOR_M2
+                                                    if act == "linear" else ROUNDING_FLOOR_M2)}
+        if paper:
+            p = r.get("paper_mse", np.nan)
+            row["paper (m²)"] = "" if not np.isfinite(p) else f"{p:.3e}"
+            if not np.isfinite(p):
+                row["ours / paper (decades)"] = ""
+            elif med < ROUNDING_FLOOR_M2:
+                row["ours / paper (decades)"] = f"< {np.log10(ROUNDING_FLOOR_M2 / p):+.1f}"
+            else:
+                row["ours / paper (decades)"] = f"{np.log10(med / p):+.1f}"
+        if act == "linear" or not np.isfinite(lin):
+            row["× the linear map"] = ""
+        elif lin < LINEAR_FLOOR_M2:
+            row["× the linear map"] = ("both below their floors" if med < ROUNDING_FLOOR_M2
+                                       else f"> 1e{int(np.floor(np.log10(med / LINEAR_FLOOR_M2)))}")
+        else:
+            row["× the linear map"] = f"{med / lin:.3g}"
+        rows[label(act)] = row
+    return pd.DataFrame.from_dict(rows, orient="index")

@@ -15,9 +15,12 @@ from .policy import KINDS
 from .policy import MAJORITY
 from .policy import POLICY
 from .policy import RANGE_PERCENTILES
+from .policy import ROUNDING_FLOOR_M2
 from .policy import TOLERANCES
 from .policy import VERDICTS
 from .policy import agrees
+from .policy import best_of
+from .policy import clip_floor
 from .policy import comparison_verdict
 from .policy import decades
 from .policy import interval_verdict
@@ -30,7 +33,9 @@ from .policy import smape_verdict
 from .policy import spearman_interval
 from .policy import value_verdict
 from .policy import verdict
+from .prediction_claims import CONCLUSIONS
 from .prediction_claims import prediction_claims
+from .prediction_claims import sensitivity_summary
 from .table import LEVELS
 from .table import VERDICT_COLUMNS
 from .table import Claim
@@ -41,17 +46,21 @@ from .table import write_verdicts
 
 __all__ = [
     "ACCIDENT_DECADES",
+    "CONCLUSIONS",
     "KINDS",
     "LEVELS",
     "MAJORITY",
     "POLICY",
     "RANGE_PERCENTILES",
+    "ROUNDING_FLOOR_M2",
     "TOLERANCES",
     "VERDICTS",
     "VERDICT_COLUMNS",
     "Claim",
     "IcdabEvidence",
     "agrees",
+    "best_of",
+    "clip_floor",
     "comparison_verdict",
     "decades",
     "icdab_claims",
@@ -63,6 +72,7 @@ __all__ = [
     "prediction_claims",
     "property_verdict",
     "ranking_verdict",
+    "sensitivity_summary",
     "smape_verdict",
     "spearman_interval",
     "value_verdict",

@@ -22,7 +22,7 @@ from .table import Claim
 
 __all__ = ["IcdabEvidence", "icdab_claims", "icdab_evidence"]
 
-_CH4 = "doc:04_icdab_safe_radius"
+_CH4 = "doc:/notebooks/04_icdab_safe_radius"
 
 
 @dataclass

@@ -58,8 +58,13 @@ fixed from the paper's text; the authors' coded choices appear only as the
 second reading. A main verdict never depends on an optional file: evidence
 from the authors' dataset has its own column (``authors_data``).
 
-Two refinements keep the metrics from misleading:
+Three refinements keep the numbers from misleading:
 
+* a trained network's test MSE below the rounding floor,
+  :data:`ROUNDING_FLOOR_M2` (1e-12 m^2), changes when the data change in
+  their last bit (chapter 2 shows it): it is read as "at most the floor", so
+  MSEs below it tie, and a cell where the paper's value and our median are
+  both below it is not determinable (:func:`clip_floor`, :func:`best_of`);
 * a SMAPE that agrees while our MSE beside it misses the paper's by more
   than :data:`ACCIDENT_DECADES` decades agrees *by accident*: it is flagged
   and not counted as a reproduction (:func:`smape_verdict`);
@@ -74,6 +79,7 @@ import numpy as np
 import pandas as pd
 
 from .._checks import InputError, choice, real
+from ..prediction.summaries import ROUNDING_FLOOR_M2
 
 __all__ = [
     "ACCIDENT_DECADES",
@@ -81,9 +87,12 @@ __all__ = [
     "MAJORITY",
     "POLICY",
     "RANGE_PERCENTILES",
+    "ROUNDING_FLOOR_M2",
     "TOLERANCES",
     "VERDICTS",
     "agrees",
+    "best_of",
+    "clip_floor",
     "comparison_verdict",
     "decades",
     "interval_verdict",
@@ -123,8 +132,12 @@ POLICY = {
                     "threshold of the paper's text",
         "tolerance": "an MSE within a factor of 10, a percentage within a factor of 2, a count "
                      "within 10 % (below 10, exactly)",
-        "seeds": "reproduced when the paper's value lies within our 5-95 % range and our "
-                 "median is within the tolerance of it; with one value, the tolerance alone",
+        "seeds": "reproduced when the paper's value lies within our 5-95 % range (observed "
+                 "values: with five seeds, the smallest and the largest) and our median is "
+                 "within the tolerance of it; with one value, the tolerance alone; an MSE "
+                 f"below the rounding floor of {ROUNDING_FLOOR_M2:.0e} m² counts as "
+                 f"{ROUNDING_FLOOR_M2:.0e}, and where the paper's value and our median are "
+                 "both below it the cell is not determinable",
         "second reading": "the paper's single run as one draw of ours: inside our 5-95 % range; "
                           "for a SMAPE the literal formula, near-zero terms kept; for a count "
                           "whose rule the text leaves open, the authors' coded rule and "
@@ -139,7 +152,7 @@ POLICY = {
     },
     "ranking": {
         "compared": "our best activations by median against the ones the paper names",
-        "tolerance": "the same set",
+        "tolerance": "the same set; MSEs below the rounding floor tie",
         "seeds": "medians over the seeds; Spearman's rho between the two rankings, with a "
                  "bootstrap interval over the seeds",
         "second reading": "rho's 95 % bootstrap interval lies above 0",
@@ -233,8 +246,23 @@ def _undetermined(n: int = 0) -> dict:
             "percentile": nan}
 
 
+def clip_floor(values, measure: str):
+    """Our values as the rules read them: an MSE below the rounding floor counts as the floor.
+
+    A trained network's test MSE below :data:`ROUNDING_FLOOR_M2` changes with
+    the last bit of the data; all that is known of it is that it is at most
+    the floor.
+    """
+    v = np.asarray(values, dtype=float)
+    return np.maximum(v, ROUNDING_FLOOR_M2) if measure == "mse" else v
+
+
 def value_verdict(paper, ours, measure: str) -> dict:
     """The ``value`` rule: the paper's number against our distribution over seeds.
+
+    An MSE below the rounding floor (:data:`ROUNDING_FLOOR_M2`) is read as the
+    floor: a paper's MSE below it cannot be told from ours there, and such a
+    cell is not determinable.
 
     Parameters
     ----------
@@ -264,11 +292,15 @@ def value_verdict(paper, ours, measure: str) -> dict:
     >>> value_verdict(262, 252, "count")["verdict"]  # one swarm: the tolerance alone
     'reproduced'
     """
-    vals = _values(ours)
+    vals = clip_floor(_values(ours), choice(measure, "measure", TOLERANCES))
     if vals.size == 0:
         return _undetermined()
     med = float(np.median(vals))
     p5, p95 = (float(v) for v in np.percentile(vals, RANGE_PERCENTILES, method="inverted_cdf"))
+    if measure == "mse" and float(paper) < ROUNDING_FLOOR_M2 and med <= ROUNDING_FLOOR_M2:
+        out = _undetermined(int(vals.size))
+        out.update(median=med, p5=p5, p95=p95, percentile=percentile_of(paper, vals))
+        return out
     close = agrees(med, paper, measure)
     if vals.size == 1:
         inside = close
@@ -308,9 +340,9 @@ def smape_verdict(paper_smape, ours_smape, paper_mse, ours_mse, ours_smape_liter
     ('not reproduced', True)
     """
     v = value_verdict(paper_smape, ours_smape, "percent")
-    mse = _values(ours_mse, "ours_mse")
-    off = (abs(decades(float(np.median(mse)), paper_mse))
-           if mse.size and float(np.median(mse)) > 0 else math.inf)
+    mse = clip_floor(_values(ours_mse, "ours_mse"), "mse")
+    ref = max(float(paper_mse), ROUNDING_FLOOR_M2)
+    off = abs(decades(float(np.median(mse)), ref)) if mse.size else math.inf
     v["mse_decades"] = off
     if ours_smape_literal is not None:
         lit = value_verdict(paper_smape, ours_smape_literal, "percent")
@@ -412,8 +444,32 @@ def comparison_verdict(a, b, better: str = "lower", majority: float = MAJORITY) 
 
 
 def ranking_verdict(ours_best, paper_best) -> str:
-    """The ``ranking`` rule: our best ones are exactly the paper's (order ignored)."""
-    return verdict(set(ours_best) == set(paper_best))
+    """The ``ranking`` rule: our best ones are exactly the paper's (order ignored).
+
+    ``ours_best`` may hold more than the paper names when ours tie (e.g. below
+    the rounding floor): then the paper's must be among them.
+    """
+    ours, paper = set(ours_best), set(paper_best)
+    return verdict(ours == paper or (len(ours) > len(paper) and paper <= ours))
+
+
+def best_of(medians, k: int = 1, measure: str = "mse") -> list:
+    """The ``k`` best (lowest) by median, and every one tied with the ``k``-th.
+
+    MSEs below the rounding floor tie at the floor (their order is the
+    machine's rounding, not a result).
+
+    Examples
+    --------
+    >>> best_of(pd.Series({"a": 1e-26, "b": 3e-20, "c": 5e-9, "d": 2e-3}), k=1)
+    ['a', 'b']
+    >>> best_of(pd.Series({"a": 4e-9, "b": 3e-9, "c": 5e-9}), k=2)
+    ['b', 'a']
+    """
+    s = pd.Series(medians, dtype=float)
+    s = pd.Series(clip_floor(s.to_numpy(), measure), index=s.index).sort_values(kind="stable")
+    cut = s.iloc[min(k, len(s)) - 1]
+    return list(s.index[s.to_numpy() <= cut])
 
 
 def property_verdict(holds) -> str:
@@ -422,7 +478,7 @@ def property_verdict(holds) -> str:
 
 
 def spearman_interval(ours: pd.DataFrame, paper: pd.Series, n_boot: int = 2000,
-                      rng=0, level: float = 0.95) -> dict:
+                      rng=0, level: float = 0.95, clip: float | None = None) -> dict:
     """Spearman's rho between our ranking and the paper's, with a bootstrap interval over seeds.
 
     Parameters
@@ -438,6 +494,8 @@ def spearman_interval(ours: pd.DataFrame, paper: pd.Series, n_boot: int = 2000,
     rng : int, Generator or None
     level : float
         Coverage of the interval.
+    clip : float, optional
+        Our values below this tie at it (the rounding floor of MSEs).
 
     Returns
     -------
@@ -464,14 +522,23 @@ def spearman_interval(ours: pd.DataFrame, paper: pd.Series, n_boot: int = 2000,
     if missing:
         raise InputError(f"ours has no column for {', '.join(map(str, missing))}")
     table = ours[items].to_numpy(dtype=float)
+    if clip is not None:
+        table = np.maximum(table, clip)
     ref = paper.to_numpy(dtype=float)
-    rho = float(spearmanr(np.median(table, axis=0), ref).statistic)
+    import warnings
+
+    with warnings.catch_warnings():  # constant ranks: rho is undefined, NaN says so
+        warnings.simplefilter("ignore")
+        rho = float(spearmanr(np.median(table, axis=0), ref).statistic)
     gen = as_rng(rng)
     picks = gen.integers(0, table.shape[0], (n_boot, table.shape[0]))
     meds = np.median(table[picks], axis=1)                      # (n_boot, items)
     # Spearman's rho of each resample: Pearson's r of the ranks, ties averaged (as spearmanr)
     boots = _pearson_rows(rankdata(meds, axis=1), rankdata(ref))
-    lo, hi = np.nanpercentile(boots, [50 * (1 - level), 50 * (1 + level)])
+    if np.isnan(boots).all():
+        lo = hi = float("nan")
+    else:
+        lo, hi = np.nanpercentile(boots, [50 * (1 - level), 50 * (1 + level)])
     return {"rho": rho, "low": float(lo), "high": float(hi), "n_seeds": int(table.shape[0]),
             "verdict": verdict(bool(lo > 0))}
 
@@ -519,11 +586,13 @@ def policy_markdown() -> str:
         f"alone would accept almost anything where the spread is wide; the median alone "
         f"would ignore a spread that rules the paper's value out.",
         "",
-        f"Two rules keep the metrics from misleading. Targets smaller than $10^{{-9}}$ m "
-        f"(rounding residue at landing) count as zero and leave MAPE and SMAPE; the count is "
-        f"reported. A SMAPE that agrees while our MSE beside it misses the paper's by more "
-        f"than {ACCIDENT_DECADES:g} decades agrees *by accident* and is not counted as a "
-        f"reproduction.",
+        f"Three rules keep the numbers from misleading. A trained network's test MSE below "
+        f"the rounding floor of {ROUNDING_FLOOR_M2:.0e} m² changes when the data change in "
+        f"their last bit, so it is read as *at most* the floor. Targets smaller than "
+        f"$10^{{-9}}$ m (rounding residue at landing) count as zero and leave MAPE and SMAPE; "
+        f"the count is reported. A SMAPE that agrees while our MSE beside it misses the "
+        f"paper's by more than {ACCIDENT_DECADES:g} decades agrees *by accident* and is not "
+        f"counted as a reproduction.",
         "",
         "A main verdict never depends on an optional file: what the authors' published "
         "dataset shows is given in its own column, and it is the second reading only where "

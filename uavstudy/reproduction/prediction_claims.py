@@ -15,13 +15,14 @@ import pandas as pd
 
 from .._checks import InputError
 from ..paper import ACTIVATION_HYPERPARAMETERS, ACTIVATION_TABLES, EARLIER_WORK
-from ..prediction.summaries import stable_number, stable_range
-from .policy import (ACCIDENT_DECADES, VERDICTS, comparison_verdict, interval_verdict,
+from ..prediction.summaries import ROUNDING_FLOOR_M2, stable_number, stable_range
+from .policy import (ACCIDENT_DECADES, VERDICTS, best_of, comparison_verdict,
                      property_verdict, ranking_verdict, smape_verdict, spearman_interval,
                      value_verdict, verdict)
 from .table import Claim
 
-__all__ = ["NAMES", "STANDARD", "prediction_claims", "seed_matrix", "test_rows"]
+__all__ = ["CONCLUSIONS", "NAMES", "STANDARD", "prediction_claims", "seed_matrix",
+           "sensitivity_summary", "test_rows"]
 
 #: The paper's spelling of the activations.
 NAMES = {"sigmoid": "Sigmoid", "tanh": "Tanh", "relu": "ReLU", "leaky_relu": "Leaky ReLU",
@@ -62,8 +63,13 @@ def _values(rows, axis, activation, metric) -> np.ndarray:
 
 
 def _best(rows, axis, activations, k=1) -> list:
-    med = seed_matrix(rows, axis, activations).median()
-    return list(med.sort_values(kind="stable").index[:k])
+    """The k best by median test MSE, with every one tied (below the rounding floor)."""
+    return best_of(seed_matrix(rows, axis, activations).median(), k)
+
+
+def _versus(a: float, b: float, name: str) -> str:
+    """'x against NAME's y', both in stable form."""
+    return f"{stable_number(a)} against {name}'s {stable_number(b)}"
 
 
 def _claim(**kw) -> Claim:
@@ -72,21 +78,24 @@ def _claim(**kw) -> Claim:
 
 # --- section 2, Table 1 -----------------------------------------------------------------------
 def _table1(rows, flight) -> Claim:
-    bests = {a: _best(rows, a, (*STANDARD, _ASG))[0] for a in "xyz"}
-    meds = {a: float(np.median(_values(rows, a, bests[a], "mse"))) for a in "xyz"}
-    v = interval_verdict(1e-14, 1e-11, list(meds.values()))
+    nets = (*STANDARD, _ASG)
+    bests = {a: _best(rows, a, nets) for a in "xyz"}
+    meds = {a: float(np.median(_values(rows, a, bests[a][0], "mse"))) for a in "xyz"}
+    ceiling = 1e-11 * 10.0  # the claimed order's upper end, widened by the MSE tolerance
     linear = [float(np.median(_values(rows, a, "linear", "mse"))) for a in "xyz"]
-    ours = "; ".join(f"{a.upper()} {NAMES[b]} {stable_number(meds[a])}" for a, b in bests.items())
-    note = (f"The linear least-squares map reaches {stable_number(max(linear))} m² or less on "
-            f"every axis of the same data, so the gap to the earlier work is the data's: "
-            f"these positions are exactly linear in the waypoints.")
+    ours = "; ".join(f"{a.upper()} {_names(bests[a])} {stable_number(meds[a])}" for a in "xyz")
+    note = (f"The linear least-squares map reaches {stable_number(max(linear), floor=1e-20)} "
+            f"m² on every axis of the same data, so the gap to the earlier work is the "
+            f"data's: these positions are exactly linear in the waypoints.")
+    alt, alt_text = VERDICTS[2], "the flight data: absent from the record"
     if flight is not None and len(flight):
-        fl = [float(np.median(_values(flight, a, act, "mse"))) for a in "xyz"
-              for act in (*STANDARD, _ASG, "linear")
-              if len(_values(flight, a, act, "mse"))]
-        note += (f" On the flight data (gusts, sensor noise) every network and the linear map "
-                 f"end at {stable_number(min(fl))} to {stable_number(max(fl))} m², the order of "
-                 f"the earlier work.")
+        fl = {a: float(seed_matrix(flight, a, nets).median().min()) for a in "xyz"}
+        lin_fl = [float(np.median(_values(flight, a, "linear", "mse"))) for a in "xyz"]
+        alt = verdict(all(v <= ceiling for v in fl.values()))
+        alt_text = (f"on the flight data (gusts, sensor noise) the best network per axis: "
+                    + ", ".join(f"{a.upper()} {stable_number(v)}" for a, v in fl.items())
+                    + f" m², the linear map {stable_number(min(lin_fl))} to "
+                      f"{stable_number(max(lin_fl))}: the order of the earlier work")
     earlier = "; ".join(f"{w['work']} {w['metric']} {w['value']:g}" for w in EARLIER_WORK)
     return _claim(
         id="2-1", section="2, Table 1",
@@ -94,10 +103,12 @@ def _table1(rows, flight) -> Claim:
               "earlier work",
         kind="value", paper=f"1e-11 to 1e-14 (earlier: {earlier})",
         ours=f"best network's median test MSE, m²: {ours}",
-        verdict=v["verdict"], alternative_verdict=v["alternative_verdict"],
-        alternative_reading="the order read as an upper bound: at most 1e-10 m²",
-        rule="our best network's median test MSE on each axis within 1e-14 to 1e-11 m², "
-             "widened by the MSE tolerance (a factor 10) at both ends",
+        verdict=verdict(all(v <= ceiling for v in meds.values())), alternative_verdict=alt,
+        alternative_reading=alt_text,
+        rule=f"our best network's median test MSE on each axis at most the claimed order, "
+             f"1e-11 m² widened by the MSE tolerance to {ceiling:.0e} m²; below the rounding "
+             f"floor ({ROUNDING_FLOOR_M2:.0e} m²) errors cannot be told apart, so the lower "
+             f"end, 1e-14, cannot be checked",
         evidence="chapter 2, What the linearity of the minjerk data means",
         evidence_ref="ch2-linearity", note=note)
 
@@ -267,7 +278,7 @@ def _data_claims(swarm, authors, z_note: str) -> list:
         rule="not determinable without the data the paper used: only the authors' file could "
              "show what made it, and a main verdict never rests on an optional file",
         evidence="chapter 1, The proof against the authors' dataset",
-        evidence_ref="doc:01_data_generation")
+        evidence_ref="doc:/notebooks/01_data_generation")
     if authors is not None:
         q, _ = minimum_jerk_trajectory(authors.waypoints, authors.time_points, authors.n_samples)
         gap = float(np.abs(q - authors.positions).max())
@@ -292,7 +303,7 @@ def _data_claims(swarm, authors, z_note: str) -> list:
         alternative_verdict=property_verdict(_in_ranges(swarm)),
         alternative_reading="none: the study's generator draws from the stated ranges",
         rule="the generated set has the stated size and every waypoint in the stated ranges",
-        evidence="chapter 1, The waypoints", evidence_ref="doc:01_data_generation")
+        evidence="chapter 1, The waypoints", evidence_ref="doc:/notebooks/01_data_generation")
     if authors is not None:
         ranges["authors_data"] = ("the published file has the same size and ranges"
                                   if _in_ranges(authors) else
@@ -419,32 +430,34 @@ def _per_axis_claims(rows) -> list:
         ours_best = _best(rows, axis, STANDARD, k=len(pair))
         mat = seed_matrix(rows, axis, STANDARD)
         paper = pd.Series({a: ACTIVATION_TABLES[axis][a][0] for a in STANDARD})
-        rho = spearman_interval(mat, paper)
+        rho = spearman_interval(mat, paper, clip=ROUNDING_FLOOR_M2)
+        tied = " (tied below the rounding floor)" if len(ours_best) > len(pair) else ""
         out.append(_claim(
             id=f"4.1-{2 + 2 * i}", section="4.1", claim=f"{axis.upper()}: among the standard "
             f"activations, {_names(pair)} {best_words}",
             kind="ranking", paper=_names(pair),
-            ours=f"our best two by median: {_names(ours_best)}",
+            ours=f"our best by median: {_names(ours_best)}{tied}",
             verdict=ranking_verdict(ours_best, pair), alternative_verdict=rho["verdict"],
             alternative_reading=f"Spearman's rho of the seven standard activations' ranking "
                                 f"with the paper's: {rho['rho']:+.2f} [{rho['low']:+.2f}, "
                                 f"{rho['high']:+.2f}] (95 % bootstrap interval)",
-            rule="our two best standard activations by median test MSE are the paper's two",
+            rule="our two best standard activations by median test MSE are the paper's two "
+                 "(MSEs below the rounding floor tie; the paper's two must then be among them)",
             evidence="chapter 2, The ranking, ours against the paper's",
             evidence_ref="ch2-ranking"))
         comps = [comparison_verdict(_values(rows, axis, _ASG, "mse"),
                                     _values(rows, axis, a, "mse")) for a in pair]
-        ratio = [float(np.median(_values(rows, axis, _ASG, "mse"))
-                       / np.median(_values(rows, axis, a, "mse"))) for a in pair]
+        asg = float(np.median(_values(rows, axis, _ASG, "mse")))
+        theirs = [float(np.median(_values(rows, axis, a, "mse"))) for a in pair]
         out.append(_claim(
             id=f"4.1-{3 + 2 * i}", section="4.1",
             claim=f"{axis.upper()}: AdaptoSwelliGauss {asg_words}",
             kind="comparison", paper=", ".join(
                 f"{ACTIVATION_TABLES[axis][_ASG][0]:.3e} against {NAMES[a]}'s "
                 f"{ACTIVATION_TABLES[axis][a][0]:.3e}" for a in pair),
-            ours="; ".join(f"median MSE {stable_number(r, floor=0)} times {NAMES[a]}'s, "
-                           f"lower in {c['share_better']:.0%} of seeds"
-                           for a, r, c in zip(pair, ratio, comps)),
+            ours="median MSE " + "; ".join(f"{_versus(asg, t, NAMES[a])}, lower in "
+                                           f"{c['share_better']:.0%} of seeds"
+                                           for a, t, c in zip(pair, theirs, comps)),
             verdict=verdict(all(c["verdict"] == VERDICTS[0] for c in comps)),
             alternative_verdict=verdict(all(c["alternative_verdict"] == VERDICTS[0]
                                             for c in comps)),
@@ -456,7 +469,9 @@ def _per_axis_claims(rows) -> list:
 
 
 def _mean_ranks(rows, activations) -> pd.DataFrame:
-    ranks = [seed_matrix(rows, a, activations).rank(axis=1) for a in "xyz"]
+    # MSEs below the rounding floor tie at it before they are ranked
+    ranks = [seed_matrix(rows, a, activations).clip(lower=ROUNDING_FLOOR_M2).rank(axis=1)
+             for a in "xyz"]
     seeds = sorted(set.intersection(*(set(r.index) for r in ranks)))
     return sum(r.loc[seeds] for r in ranks) / 3.0
 
@@ -464,7 +479,7 @@ def _mean_ranks(rows, activations) -> pd.DataFrame:
 def _across_claims(rows, sensitivity: Optional[pd.DataFrame]) -> list:
     three = ("relu", "swish", "elliott")
     mean = _mean_ranks(rows, STANDARD)
-    ours_best = list(mean.median().sort_values(kind="stable").index[:3])
+    ours_best = best_of(mean.median(), 3, measure="count")
     paper_rank = pd.Series({a: np.mean([pd.Series({b: ACTIVATION_TABLES[ax][b][0]
                                                    for b in STANDARD}).rank()[a]
                                         for ax in "xyz"]) for a in STANDARD})
@@ -489,14 +504,15 @@ def _across_claims(rows, sensitivity: Optional[pd.DataFrame]) -> list:
         lowest += int(_best(rows, axis, (*STANDARD, _ASG))[0] == _ASG)
     n_main = sum(c["verdict"] == VERDICTS[0] for c in comps)
     n_alt = sum(c["alternative_verdict"] == VERDICTS[0] for c in comps)
-    ranks = [int(seed_matrix(rows, a, (*STANDARD, _ASG)).median().rank()[_ASG]) for a in "xyz"]
+    ranks = [int(seed_matrix(rows, a, (*STANDARD, _ASG)).median().clip(lower=ROUNDING_FLOOR_M2)
+                 .rank(method="max")[_ASG]) for a in "xyz"]
     note = ""
     if sensitivity is not None and len(sensitivity):
         held = []
         for setting, sub in sensitivity.groupby("setting", sort=False):
             for axis in sorted(set(sub["axis"])):
                 m = seed_matrix(sub, axis, (*STANDARD, _ASG)).median()
-                held.append(int(m.rank()[_ASG]))
+                held.append(int(m.clip(lower=ROUNDING_FLOOR_M2).rank(method="max")[_ASG]))
         note = (f"In the sensitivity grid (other hidden sizes, inputs, scaling, initialisation "
                 f"and epochs), AdaptoSwelliGauss ranks {min(held)} to {max(held)} of 8.")
     out.append(_claim(
@@ -645,3 +661,69 @@ def prediction_claims(record: pd.DataFrame, swarm, *, ablations: Optional[pd.Dat
     claims += _hyperparameter_claims(sweeps, net_input_medians)
     claims += tables
     return claims + cells
+
+
+# --- the sensitivity of the comparison to the decisions the paper leaves open -----------------
+#: The conclusions the sensitivity grid tests, in the words the chapters use.
+CONCLUSIONS = {
+    "not_best": "AdaptoSwelliGauss is not the best of the eight",
+    "last": "AdaptoSwelliGauss is the last of the eight",
+    "far_from_paper": "AdaptoSwelliGauss's median MSE is more than 100 times the paper's",
+    "linear_best": "no network beats the linear map",
+    "rho_not_positive": "our ranking does not follow the paper's (rho's interval reaches 0)",
+}
+
+
+def sensitivity_summary(record: pd.DataFrame, dataset: str = "minjerk",
+                        n_boot: int = 2000) -> pd.DataFrame:
+    """Which conclusions survive each setting of the decisions the paper leaves open.
+
+    Parameters
+    ----------
+    record : pandas.DataFrame
+        Chapter 2's record with a ``setting`` column (``'default'`` the study's
+        defaults, other values the sensitivity grid's settings).
+    dataset : str
+    n_boot : int
+        Bootstrap resamples of rho's interval.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (setting, axis) of the sensitivity grid: ``asg_rank`` (of
+        8, by median, ties below the rounding floor counted against it),
+        ``best`` (our best by median, ties listed), ``rho``, ``rho_low``,
+        ``rho_high`` (Spearman's rho of our eight medians with the paper's
+        ranking and its 95 % bootstrap interval over seeds), ``n_seeds``, and
+        one boolean column per :data:`CONCLUSIONS` key.
+    """
+    if "setting" not in record.columns:
+        raise InputError("the record has no setting column; chapter 2 writes one")
+    rows = record[(record["dataset"] == dataset) & (record["split"] == "test")]
+    settings = [s for s in dict.fromkeys(rows["setting"]) if s != "default"]
+    if not settings:
+        raise InputError("the record holds no sensitivity setting")
+    axes = sorted(set(rows.loc[rows["setting"].isin(settings), "axis"]))
+    nets = (*STANDARD, _ASG)
+    out = []
+    for setting in ["default", *settings]:
+        sub = rows[rows["setting"] == setting]
+        for axis in axes:
+            mat = seed_matrix(sub, axis, nets)
+            if mat.empty:
+                continue
+            med = mat.median().clip(lower=ROUNDING_FLOOR_M2)
+            paper = pd.Series({a: ACTIVATION_TABLES[axis][a][0] for a in nets})
+            rho = spearman_interval(mat, paper, n_boot=n_boot, clip=ROUNDING_FLOOR_M2)
+            lin = _values(sub, axis, "linear", "mse")
+            lin_med = max(float(np.median(lin)), ROUNDING_FLOOR_M2) if lin.size else np.nan
+            rank = int(med.rank(method="max")[_ASG])
+            out.append({
+                "setting": setting, "axis": axis, "asg_rank": rank,
+                "best": _names(best_of(mat.median(), 1)), "rho": rho["rho"],
+                "rho_low": rho["low"], "rho_high": rho["high"], "n_seeds": len(mat),
+                "not_best": rank > 1, "last": rank == len(nets),
+                "far_from_paper": bool(med[_ASG] > 100 * paper[_ASG]),
+                "linear_best": bool(np.isfinite(lin_med) and (med >= lin_med).all()),
+                "rho_not_positive": bool(rho["low"] <= 0)})
+    return pd.DataFrame(out).set_index(["setting", "axis"])

@@ -119,6 +119,15 @@ def write_verdicts(table: pd.DataFrame, path) -> None:
     write_text_atomic(path, table[list(VERDICT_COLUMNS)].to_csv(index=False, lineterminator="\n"))
 
 
+def _link(ref: str) -> str:
+    """A MyST link: ``doc:PATH`` to a document, anything else to a label."""
+    if not ref:
+        return ""
+    if ref.startswith("doc:"):
+        return f"{{doc}}`{ref[4:]}`"
+    return f"{{ref}}`{ref}`"
+
+
 def _cell(text) -> str:
     return " ".join(str(text).split()).replace("|", "\\|")
 
@@ -127,6 +136,9 @@ def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours
                                                    "alternative_verdict", "evidence_ref"),
                      headers=None) -> str:
     """A MyST pipe table of the rows, every text in full; ``evidence_ref`` becomes a link.
+
+    An ``evidence_ref`` of the form ``doc:PATH`` links a document (a chapter),
+    any other a label (a section).
 
     Examples
     --------
@@ -146,7 +158,7 @@ def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours
         for c in columns:
             v = row[c]
             if c == "evidence_ref":
-                cells.append(f"{{ref}}`{v}`" if v else "")
+                cells.append(_link(v))
             elif c in ("verdict", "alternative_verdict"):
                 cells.append(f"**{v}**" if c == "verdict" else str(v))
             else:
