@@ -319,3 +319,19 @@ def test_grid_refuses_bad_input_in_one_line(swarm, kwargs, message):
     with pytest.raises(InputError, match=message) as err:
         run_grid(swarm, **{"axes": ["z"], "activations": ["tanh"], "seeds": [0], **kwargs})
     assert "\n" not in str(err.value)
+
+
+def test_a_reference_set_in_memory_is_described_by_its_content(swarm):
+    from uavstudy.prediction import InMemoryTrajectories
+
+    bent = swarm.with_positions(swarm.positions + 1e-3 * swarm.positions ** 2)
+    kw = dict(axes=["x"], activations=["tanh"], seeds=[0], hidden=2, epochs=3,
+              baseline=False)
+    a = run_grid(bent, reference=swarm, **kw)
+    b = run_grid(bent, reference=InMemoryTrajectories(swarm), **kw)
+    pd.testing.assert_frame_equal(a.drop(columns="seconds"), b.drop(columns="seconds"))
+    clean = a.set_index("split")["mse"]
+    assert clean["test_clean"] != clean["test"]
+    # two sets with the same content make one description, a changed set another
+    assert InMemoryTrajectories(swarm).config() == InMemoryTrajectories(swarm).config()
+    assert InMemoryTrajectories(bent).config() != InMemoryTrajectories(swarm).config()

@@ -77,6 +77,9 @@ trajectory file (.npz, .csv, .mat)
     """
     from ..data import AssumptionWarning, as_trajectories, has_waypoints
 
+    inner = getattr(data, "trajectories", None)  # a grid's InMemoryTrajectories
+    if isinstance(inner, TrajectorySet):
+        data = inner
     with warnings.catch_warnings():  # the clock of a bare array does not matter: it is refused
         warnings.simplefilter("ignore", AssumptionWarning)
         ts = as_trajectories(data)

@@ -513,8 +513,10 @@ def _across_claims(rows, sensitivity: Optional[pd.DataFrame]) -> list:
             for axis in sorted(set(sub["axis"])):
                 m = seed_matrix(sub, axis, (*STANDARD, _ASG)).median()
                 held.append(int(m.clip(lower=ROUNDING_FLOOR_M2).rank(method="max")[_ASG]))
-        note = (f"In the sensitivity grid (other hidden sizes, inputs, scaling, initialisation "
-                f"and epochs), AdaptoSwelliGauss ranks {min(held)} to {max(held)} of 8.")
+        where = (f"{min(held)} of 8 in every setting" if min(held) == max(held)
+                 else f"{min(held)} to {max(held)} of 8")
+        note = (f"In the sensitivity grid (other hidden sizes, inputs, scaling, "
+                f"initialisation and epochs), AdaptoSwelliGauss ranks {where}.")
     out.append(_claim(
         id="4.1-9", section="4.1 (and abstract, 1, 5)",
         claim="AdaptoSwelliGauss consistently gives substantially better accuracy than all "
