@@ -4,8 +4,8 @@ import pytest
 from scipy.integrate import quad
 
 from uavstudy import InputError
-from uavstudy.data.minjerk import (minimum_jerk_basis, minimum_jerk_pp_coefs,
-                                   minimum_jerk_trajectory)
+from uavstudy.data.minjerk import (jerk_cost, minimum_jerk_basis, minimum_jerk_pp_coefs,
+                                   minimum_jerk_trajectory, rest_to_rest_quintic)
 
 
 def _authors_waypoints(m):
@@ -109,3 +109,85 @@ def test_bad_input_is_one_clear_line(kwargs, message):
     with pytest.raises(InputError, match=message) as info:
         minimum_jerk_trajectory(**kwargs)
     assert "\n" not in str(info.value)
+
+
+# --- the classic quintic and the jerk cost -------------------------------------------------
+
+def _quintic_by_conditions(x0, x1, T):
+    """The quintic with x(0) = x0, x(T) = x1 and zero velocity and acceleration at both ends,
+    solved from its six boundary conditions (descending powers of local time)."""
+    rows = []
+    for t in (0.0, T):
+        rows.append([t**k for k in range(5, -1, -1)])
+        rows.append([k * t ** (k - 1) if k else 0.0 for k in range(5, -1, -1)])
+        rows.append([k * (k - 1) * t ** (k - 2) if k > 1 else 0.0 for k in range(5, -1, -1)])
+    return np.linalg.solve(np.array(rows), [x0, 0, 0, x1, 0, 0])
+
+
+def test_quintic_solves_its_boundary_conditions_on_every_segment(rng):
+    tp = np.array([0.0, 30.0, 100.0, 160.0])
+    wp = rng.uniform(-50, 50, size=(4, 2))
+    n = 161
+    for d in range(4):
+        got, t = rest_to_rest_quintic(wp, tp, n, derivative=d)
+        for s in range(3):
+            inside = (t >= tp[s]) & (t < tp[s + 1]) if s < 2 else (t >= tp[s])
+            for axis in range(2):
+                c = np.poly1d(_quintic_by_conditions(wp[s, axis], wp[s + 1, axis],
+                                                     tp[s + 1] - tp[s])).deriv(d)
+                np.testing.assert_allclose(got[inside, axis], c(t[inside] - tp[s]),
+                                           rtol=1e-9, atol=1e-9)
+    v, t = rest_to_rest_quintic(wp, tp, n, derivative=1)
+    a, _ = rest_to_rest_quintic(wp, tp, n, derivative=2)
+    at_waypoints = np.isin(t, tp)
+    assert at_waypoints.sum() == 4
+    np.testing.assert_allclose(v[at_waypoints], 0.0, atol=1e-12)
+    np.testing.assert_allclose(a[at_waypoints], 0.0, atol=1e-12)
+
+
+def test_quintic_jerk_is_not_zero_at_the_ends():
+    j, _ = rest_to_rest_quintic([[0.0], [2.0]], [0.0, 10.0], 3, derivative=3)
+    assert j[0, 0] == pytest.approx(60 * 2.0 / 10.0**3)  # 60 (Delta x) / T^3
+
+
+def test_quintic_accepts_a_swarm_and_matches_one_uav_at_a_time(rng):
+    wp = rng.uniform(0, 300, size=(5, 3, 3))
+    many, _ = rest_to_rest_quintic(wp, [0, 100, 200], 201)
+    one, _ = rest_to_rest_quintic(wp[3], [0, 100, 200], 201)
+    assert many.shape == (5, 201, 3)
+    np.testing.assert_array_equal(many[3], one)
+
+
+def test_jerk_cost_matches_quadrature_for_both_curves(rng):
+    tp = np.array([0.0, 3.0, 7.0, 10.0])
+    wp = rng.uniform(-5, 5, size=(4, 2))
+    coefs = minimum_jerk_pp_coefs(wp, tp)  # rows: segment * dim + axis
+    for axis in range(2):
+        by_quad = sum(_piece_jerk_cost(coefs[s * 2 + axis], tp[s + 1] - tp[s])
+                      for s in range(3))
+        assert jerk_cost(wp, tp)[axis] == pytest.approx(by_quad, rel=1e-9)
+        quintic = sum(quad(lambda t, s=s: np.poly1d(_quintic_by_conditions(
+            wp[s, axis], wp[s + 1, axis], tp[s + 1] - tp[s])).deriv(3)(t) ** 2,
+            0, tp[s + 1] - tp[s])[0] for s in range(3))
+        assert jerk_cost(wp, tp, curve="quintic")[axis] == pytest.approx(quintic, rel=1e-9)
+
+
+def test_jerk_cost_of_a_swarm_is_per_uav(rng):
+    wp = rng.uniform(0, 300, size=(4, 3, 3))
+    both = jerk_cost(wp, [0, 100, 200])
+    assert both.shape == (4, 3)
+    np.testing.assert_allclose(both[2], jerk_cost(wp[2], [0, 100, 200]), rtol=1e-12)
+
+
+def test_on_one_segment_the_quintic_has_less_jerk_than_the_septic():
+    # Flash and Hogan's quintic is the minimum over all rest-to-rest curves; MATLAB's
+    # degree-7 piece also fixes the end jerk at 0, which costs 1120 / 720 times as much.
+    ratio = jerk_cost([[0.0], [3.0]], [0, 2]) / jerk_cost([[0.0], [3.0]], [0, 2], "quintic")
+    assert ratio[0] == pytest.approx(1120 / 720, rel=1e-9)
+
+
+def test_jerk_cost_bad_input_is_one_line():
+    with pytest.raises(InputError, match="unknown curve 'snap'; valid: minjerk, quintic"):
+        jerk_cost([[0.0], [1.0]], [0, 1], curve="snap")
+    with pytest.raises(InputError, match="waypoints must have shape"):
+        rest_to_rest_quintic([[0.0], [1.0]], [0, 1, 2], 5)

@@ -13,6 +13,12 @@ Because the times are fixed, every sample is a fixed linear combination of
 the waypoints: :func:`minimum_jerk_basis` returns that matrix, and
 :func:`minimum_jerk_trajectory` applies it. This is the data pipeline of the
 authors' code (paper, section 4; :ref:`methods-data-minjerk`).
+
+For comparison, :func:`rest_to_rest_quintic` is the classic minimum-jerk
+curve of Flash and Hogan (1985) on every segment: the quintic that starts and
+stops at rest (zero velocity and acceleration) at each waypoint. It is not
+what ``minjerkpolytraj`` computes; :func:`jerk_cost` gives the integrated
+squared jerk of either curve.
 """
 from __future__ import annotations
 
@@ -22,7 +28,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._checks import InputError, finite_array, positive_int
+from .._checks import InputError, choice, finite_array, positive_int
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -31,11 +37,17 @@ __all__ = [
     "minimum_jerk_basis",
     "minimum_jerk_trajectory",
     "minimum_jerk_pp_coefs",
+    "rest_to_rest_quintic",
+    "jerk_cost",
 ]
 
 _DEGREE = 7
 _N_COEF = _DEGREE + 1
 _N_DERIV = 4  # position, velocity, acceleration, jerk
+#: Flash and Hogan's rest-to-rest profile 10 tau^3 - 15 tau^4 + 6 tau^5, ascending powers.
+_QUINTIC = np.array([0.0, 0.0, 0.0, 10.0, -15.0, 6.0])
+#: Its integrated squared jerk over [0, 1]: J = 720 (Delta x)^2 / T^5 on a segment.
+_QUINTIC_COST = 720.0
 
 
 def _hermite_inverse() -> np.ndarray:
@@ -75,16 +87,30 @@ def _check_time_points(time_points: ArrayLike) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def _state_map(time_points: tuple) -> np.ndarray:
-    """Return M of shape (4 * n_waypoints, n_waypoints): all waypoint states from positions."""
+def _jerk_hessian(time_points: tuple) -> np.ndarray:
+    """H of shape (4 n, 4 n): the integrated squared jerk is ``xi @ H @ xi``.
+
+    ``xi`` stacks every waypoint's physical state (position, velocity,
+    acceleration, jerk), waypoint by waypoint.
+    """
     tp = np.asarray(time_points)
-    n_wp = tp.size
-    n_state = _N_DERIV * n_wp
+    n_state = _N_DERIV * tp.size
     H = np.zeros((n_state, n_state))
     for s, T in enumerate(np.diff(tp)):
         scale = np.tile(T ** np.arange(_N_DERIV), 2)  # physical state -> tau-units
         idx = np.arange(_N_DERIV * s, _N_DERIV * (s + 2))
         H[np.ix_(idx, idx)] += (scale[:, None] * _STATE_COST * scale[None, :]) / T**5
+    H.setflags(write=False)
+    return H
+
+
+@lru_cache(maxsize=32)
+def _state_map(time_points: tuple) -> np.ndarray:
+    """Return M of shape (4 * n_waypoints, n_waypoints): all waypoint states from positions."""
+    tp = np.asarray(time_points)
+    n_wp = tp.size
+    n_state = _N_DERIV * n_wp
+    H = _jerk_hessian(time_points)
     position = _N_DERIV * np.arange(n_wp)
     free = np.array([_N_DERIV * w + d for w in range(1, n_wp - 1) for d in (1, 2, 3)], dtype=int)
     M = np.zeros((n_state, n_wp))
@@ -221,3 +247,109 @@ def minimum_jerk_pp_coefs(waypoints: ArrayLike, time_points: ArrayLike) -> np.nd
         coef_t = coef_tau / T ** np.arange(_N_COEF)[:, None]
         rows.append(coef_t[::-1].T)
     return np.concatenate(rows, axis=0)
+
+
+def _check_waypoints(waypoints: ArrayLike, tp: np.ndarray) -> np.ndarray:
+    wp = finite_array(waypoints, "waypoints")
+    if wp.ndim not in (2, 3) or wp.shape[-2] != tp.size:
+        raise InputError(
+            f"waypoints must have shape (n_waypoints={tp.size}, dim) or "
+            f"(n_uavs, {tp.size}, dim), got {wp.shape}"
+        )
+    return wp
+
+
+def rest_to_rest_quintic(waypoints: ArrayLike, time_points: ArrayLike, n_samples: int,
+                         derivative: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    r"""Flash and Hogan's minimum-jerk curve, at rest at every waypoint.
+
+    On each segment, of duration :math:`T`, from :math:`w_s` to :math:`w_{s+1}`:
+    :math:`p(t) = w_s + (w_{s+1} - w_s)(10\tau^3 - 15\tau^4 + 6\tau^5)`,
+    :math:`\tau = (t - t_s)/T`: the quintic that minimises the integrated squared
+    jerk between two points with zero velocity and acceleration at both ends
+    (Flash and Hogan 1985). The UAV stops at every waypoint. Chapter 1 sets it
+    beside the ``minjerkpolytraj`` curve of the paper's dataset (section 4).
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (n_waypoints, dim) or (n_uavs, n_waypoints, dim)
+        Waypoint positions.
+    time_points : array_like, shape (n_waypoints,)
+        Strictly increasing waypoint times, seconds.
+    n_samples : int
+        Number of samples, evenly spaced from the first to the last time point (>= 2).
+    derivative : int, optional
+        0 positions (default), 1 velocities, 2 accelerations, 3 jerks. A sample
+        at an interior waypoint belongs to the segment that starts there, as in
+        :func:`minimum_jerk_trajectory`.
+
+    Returns
+    -------
+    positions : numpy.ndarray, shape (n_samples, dim) or (n_uavs, n_samples, dim)
+    times : numpy.ndarray, shape (n_samples,)
+
+    Examples
+    --------
+    >>> q, t = rest_to_rest_quintic([[0.0], [10.0], [0.0]], [0, 100, 200], 5)
+    >>> q[:, 0].tolist()  # at 50 s: halfway in time and in distance
+    [0.0, 5.0, 10.0, 5.0, 0.0]
+    >>> v, _ = rest_to_rest_quintic([[0.0], [10.0], [0.0]], [0, 100, 200], 5, derivative=1)
+    >>> bool(v[2, 0] == 0)  # at rest on the waypoint
+    True
+    """
+    tp = _check_time_points(time_points)
+    wp = _check_waypoints(waypoints, tp)
+    n_samples = positive_int(n_samples, "n_samples", minimum=2)
+    derivative = positive_int(derivative, "derivative", minimum=0, maximum=3)
+    times = np.linspace(tp[0], tp[-1], n_samples)
+    segment = np.clip(np.searchsorted(tp, times, side="right") - 1, 0, tp.size - 2)
+    T = np.diff(tp)[segment]
+    tau = (times - tp[segment]) / T
+    profile = np.polynomial.Polynomial(_QUINTIC).deriv(derivative)(tau) / T**derivative
+    start = wp[..., segment, :]
+    out = profile[:, None] * (wp[..., segment + 1, :] - start)
+    if derivative == 0:
+        out = out + start
+    return out, times
+
+
+def jerk_cost(waypoints: ArrayLike, time_points: ArrayLike,
+              curve: str = "minjerk") -> np.ndarray:
+    r"""The integrated squared jerk :math:`J = \int \dddot p(t)^2 \, dt` of a curve, per axis.
+
+    Exact, in closed form. ``minjerk``, the ``minjerkpolytraj`` curve of the
+    paper's dataset (section 4): :math:`J = \xi^\top H \xi`, with :math:`\xi`
+    every waypoint's position, velocity, acceleration and jerk and :math:`H`
+    the jerk cost of the degree-7 Hermite pieces. ``quintic``
+    (:func:`rest_to_rest_quintic`): :math:`J = \sum_s 720 (w_{s+1} - w_s)^2 / T_s^5`.
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (n_waypoints, dim) or (n_uavs, n_waypoints, dim)
+        Waypoint positions, metres.
+    time_points : array_like, shape (n_waypoints,)
+        Strictly increasing waypoint times, seconds.
+    curve : {'minjerk', 'quintic'}
+        Which curve through the waypoints.
+
+    Returns
+    -------
+    numpy.ndarray, shape (dim,) or (n_uavs, dim)
+        :math:`J`, in m^2/s^5.
+
+    Examples
+    --------
+    >>> float(jerk_cost([[0.0], [1.0]], [0, 1], curve="quintic")[0])
+    720.0
+    >>> round(float(jerk_cost([[0.0], [1.0]], [0, 1])[0]), 6)  # jerk 0 at the ends costs more
+    1120.0
+    """
+    tp = _check_time_points(time_points)
+    wp = _check_waypoints(waypoints, tp)
+    curve = choice(curve, "curve", ("minjerk", "quintic"))
+    if curve == "quintic":
+        T = np.diff(tp)[:, None]
+        return (_QUINTIC_COST * np.diff(wp, axis=-2) ** 2 / T**5).sum(axis=-2)
+    key = tuple(tp.tolist())
+    xi = np.matmul(_state_map(key), wp)  # (..., 4 n_waypoints, dim)
+    return np.einsum("...id,ij,...jd->...d", xi, _jerk_hessian(key), xi)
