@@ -85,7 +85,7 @@ def test_the_deviation_figure_draws_flight_minus_minjerk(figures, swarms):
         np.testing.assert_allclose(_line(quiet, f"{name} axis").get_ydata(),  # in mm
                                    1e3 * (calm.positions[0, :, a] - mj.positions[0, :, a]))
     distance = np.sqrt(((fl.positions - mj.positions) ** 2).sum(axis=2))
-    median = _line(swarm, "flight: median, 5-95 %")
+    median = _line(swarm, "flight")
     np.testing.assert_allclose(median.get_xdata(), mj.times[1:])
     np.testing.assert_allclose(median.get_ydata(), np.median(distance[:, 1:], axis=0))
     assert swarm.get_yscale() == "log"

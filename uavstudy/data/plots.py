@@ -38,20 +38,21 @@ __all__ = [
 STYLE = {
     "figure.dpi": 150,
     "savefig.dpi": 150,
-    "font.size": 10,
-    "axes.titlesize": 10,
-    "axes.labelsize": 10,
-    "xtick.labelsize": 9,
-    "ytick.labelsize": 9,
-    "legend.fontsize": 9,
+    "font.size": 11,
+    "axes.titlesize": 11,
+    "axes.labelsize": 11,
+    "xtick.labelsize": 10,
+    "ytick.labelsize": 10,
+    "legend.fontsize": 10,
     "axes.grid": True,
     "grid.alpha": 0.3,
     "axes.spines.top": False,
     "axes.spines.right": False,
 }
 
-#: Width of a full-column figure, inches (the book's text column at 150 dpi).
-FIGURE_WIDTH = 7.5
+#: Width of a full-column figure, inches: at 150 dpi the book shows it at about 0.65 of
+#: its size (a 690 px column), where 10 pt text is 13-14 px high.
+FIGURE_WIDTH = 7.0
 
 #: One colour per curve, the same in every figure of the chapter.
 COLORS = {"minjerk": "tab:blue", "flight": "tab:orange", "calm": "tab:purple",
@@ -193,7 +194,7 @@ def path_deviation(reference: TrajectorySet, other: TrajectorySet) -> np.ndarray
 def figure_paths_3d(swarm: TrajectorySet) -> Any:
     """The swarm's paths in 3-D, as the paper shows its dataset (section 4)."""
     with _style():
-        fig = plt.figure(figsize=(0.8 * FIGURE_WIDTH, 4.8), layout="constrained")
+        fig = plt.figure(figsize=(0.85 * FIGURE_WIDTH, 4.2), layout="constrained")
         ax = fig.add_subplot(projection="3d")
         plot_paths_3d(swarm, ax=ax)
         ax.set_box_aspect(None, zoom=0.9)
@@ -203,7 +204,7 @@ def figure_paths_3d(swarm: TrajectorySet) -> Any:
 def figure_top_view_and_altitude(swarm: TrajectorySet) -> Any:
     """(a) the paths from above; (b) the altitude of every UAV over time."""
     with _style():
-        fig, (top, side) = plt.subplots(1, 2, figsize=(FIGURE_WIDTH, 3.6), layout="constrained",
+        fig, (top, side) = plt.subplots(1, 2, figsize=(FIGURE_WIDTH, 3.5), layout="constrained",
                                         width_ratios=(1, 1.25))
         plot_top_view(swarm, ax=top)
         top.set_title("from above")
@@ -238,8 +239,8 @@ def figure_minjerk_vs_quintic(waypoints: np.ndarray, time_points: np.ndarray,
     }
     quantities = (("position", "m", 1.0), ("velocity", "m/s", 1.0), ("jerk", "mm/s³", 1e3))
     with _style():
-        fig, axes = plt.subplots(len(axes_shown), 3, figsize=(FIGURE_WIDTH, 2.6 * len(axes_shown)),
-                                 layout="constrained", squeeze=False)
+        fig, axes = plt.subplots(len(axes_shown), 3, layout="constrained", squeeze=False,
+                                 figsize=(FIGURE_WIDTH, 2.8 * len(axes_shown)))
         for row, name in enumerate(axes_shown):
             a = _AXES.index(name)
             for column, d in enumerate((0, 1, 3)):
@@ -256,7 +257,7 @@ def figure_minjerk_vs_quintic(waypoints: np.ndarray, time_points: np.ndarray,
                 ax.set_title(f"{name} {quantity}")
         _panel_letters(axes.ravel())
         fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="outside lower center",
-                   ncols=3)
+                   ncols=2)
     return fig
 
 
@@ -270,7 +271,7 @@ def figure_flight_deviation(minjerk: TrajectorySet, flight: TrajectorySet,
     """
     flown = {"flight": flight} if calm is None else {"flight": flight, "calm": calm}
     with _style():
-        fig, axes = plt.subplots(1, len(flown) + 1, figsize=(FIGURE_WIDTH, 3.0),
+        fig, axes = plt.subplots(1, len(flown) + 1, figsize=(FIGURE_WIDTH, 3.4),
                                  layout="constrained")
         titles = {"flight": f"UAV {uav}, flight", "calm": f"UAV {uav}, calm flight"}
         for ax, (label, swarm) in zip(axes, flown.items()):
@@ -286,29 +287,26 @@ def figure_flight_deviation(minjerk: TrajectorySet, flight: TrajectorySet,
             dist = path_deviation(minjerk, swarm)[:, 1:]  # t = 0: on the pad, distance 0
             lo, mid, hi = np.percentile(dist, [5, 50, 95], axis=0)
             ax.fill_between(swarm.times[1:], lo, hi, color=COLORS[label], alpha=0.25, lw=0)
-            ax.plot(swarm.times[1:], mid, color=COLORS[label], lw=1.5,
-                    label=f"{label}: median, 5-95 %")
+            ax.plot(swarm.times[1:], mid, color=COLORS[label], lw=1.5, label=label)
         ax.set_yscale("log")
         ax.set_ylabel("distance from minjerk (m)")
         ax.set_title(f"all {minjerk.n_uavs} UAVs")
+        ax.legend(loc="center", bbox_to_anchor=(0.5, 0.3), title="median, 5-95 %")
         for ax in axes:
             ax.set_xlabel("time t (s)")
         _panel_letters(axes)
-        handles, labels = axes[0].get_legend_handles_labels()
-        more, more_labels = axes[-1].get_legend_handles_labels()
-        fig.legend(handles + more, labels + more_labels, loc="outside lower center",
-                   ncols=len(labels) + len(more_labels))
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=3)
     return fig
 
 
 def figure_speed_profiles(swarms: dict) -> Any:
     """Speed and acceleration over time, median and 5-95 % band over the swarm, per dataset."""
     with _style():
-        fig, axes = plt.subplots(1, 2, figsize=(FIGURE_WIDTH, 3.0), layout="constrained")
+        fig, axes = plt.subplots(1, 2, figsize=(FIGURE_WIDTH, 3.3), layout="constrained")
         plot_speed_profiles(swarms, axes=axes)
         axes[0].set_title("speed")
         axes[1].set_title("acceleration")
         axes[1].set_yscale("log")
         _panel_letters(axes)
-        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=4)
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
     return fig
