@@ -143,3 +143,14 @@ def test_path_deviation_is_the_distance_and_checks_shapes(swarms):
     assert d[k] == pytest.approx(np.sqrt(((fl.positions[k] - mj.positions[k]) ** 2).sum()))
     with pytest.raises(InputError, match="same shape"):
         plots.path_deviation(mj, generate_swarm(2, seed=0))
+
+
+def test_one_dataset_is_labelled_with_its_own_generator(swarms):
+    fig = plots.figure_top_view_and_altitude(swarms["flight"])
+    try:
+        altitude = fig.axes[1]
+        labels = [t.get_text() for t in altitude.get_legend().get_texts()]
+        assert labels == ["flight", "waypoints"]
+        assert altitude.get_lines()[0].get_color() == plots.COLORS["flight"]
+    finally:
+        plt.close(fig)

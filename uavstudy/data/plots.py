@@ -118,7 +118,7 @@ def plot_altitude_profiles(swarms: TrajectorySet | dict, ax: Any = None,
     later dataset is drawn over an earlier one.
     """
     if isinstance(swarms, TrajectorySet):
-        swarms = {"minjerk": swarms}
+        swarms = {swarms.metadata.get("generator") or "paths": swarms}
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 3.5))
     for (label, swarm), default in zip(swarms.items(), ("tab:blue", "tab:orange", "tab:green")):
