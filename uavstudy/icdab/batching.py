@@ -26,7 +26,11 @@ from ..data import as_positions
 from .._display import SummaryDisplay
 from .detection import TIME_MODELS, CollisionReport, detect_collisions, distance_threshold
 
+#: How :func:`icdab_batches` batches the listed UAVs.
+BATCH_METHODS = ("greedy", "dsatur")
+
 __all__ = [
+    "BATCH_METHODS",
     "Batches",
     "baseline_batches",
     "clique_bound",
@@ -160,14 +164,16 @@ def greedy_batches(order, adjacency) -> list:
     return batches
 
 
-def _adjacency_within(positions: np.ndarray, uavs, thr: float, time_model: str) -> list:
+def _adjacency_within(positions: np.ndarray, uavs, thr: float, time_model: str,
+                      airborne_only: bool = False) -> list:
     """Conflicts among ``uavs`` only (detection on that subset)."""
     uavs = np.asarray(sorted(set(int(u) for u in uavs)), dtype=np.int64)
     n = positions.shape[0]
     adj = [set() for _ in range(n)]
     if uavs.size < 2:
         return adj
-    rep = detect_collisions(positions[uavs], 0.5 * thr, threshold=thr, time_model=time_model)
+    rep = detect_collisions(positions[uavs], 0.5 * thr, threshold=thr, time_model=time_model,
+                            airborne_only=airborne_only)
     for a, b in rep.pairs.tolist():
         i, j = int(uavs[a]), int(uavs[b])
         adj[i].add(j)
@@ -176,7 +182,7 @@ def _adjacency_within(positions: np.ndarray, uavs, thr: float, time_model: str) 
 
 
 def _off_list_conflicts(positions: np.ndarray, off: np.ndarray, thr: float,
-                        time_model: str) -> list:
+                        time_model: str, airborne_only: bool = False) -> list:
     """UAVs off the list to batch so that the rest of them conflict with none of each other.
 
     For each conflicting pair among them, in order, the later-indexed UAV
@@ -184,7 +190,8 @@ def _off_list_conflicts(positions: np.ndarray, off: np.ndarray, thr: float,
     """
     if off.size < 2:
         return []
-    rep = detect_collisions(positions[off], 0.5 * thr, threshold=thr, time_model=time_model)
+    rep = detect_collisions(positions[off], 0.5 * thr, threshold=thr, time_model=time_model,
+                            airborne_only=airborne_only)
     taken: set = set()
     for a, b in rep.pairs.tolist():
         if a not in taken and b not in taken:
@@ -193,7 +200,8 @@ def _off_list_conflicts(positions: np.ndarray, off: np.ndarray, thr: float,
 
 
 def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
-                  threshold: float | None = None, *, time_model: str = "samples") -> Batches:
+                  threshold: float | None = None, *, time_model: str = "samples",
+                  method: str = "greedy", airborne_only: bool = False) -> Batches:
     """ICDAB batching: the UAVs off the batching list fly first, as one batch.
 
     Paper section 3.3.3. The batching list's UAVs are then batched greedily,
@@ -218,6 +226,13 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     time_model : {'samples', 'linear'}
         Conflicts at the samples (the paper's rule) or in continuous time for
         straight flight between samples.
+    method : {'greedy', 'dsatur'}
+        How the listed UAVs are batched: greedily in list order (the paper),
+        or by DSatur colouring of their conflict graph (beyond the paper;
+        batches largest first).
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out of the
+        checks (:func:`.detection.airborne_mask`; the sensitivity case).
 
     Returns
     -------
@@ -227,6 +242,7 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     n = pos.shape[0]
     thr = distance_threshold(collision_radius, threshold)
     time_model = choice(time_model, "time_model", TIME_MODELS)
+    method = choice(method, "method", BATCH_METHODS)
     listed = [int(u) for u in batching_list]
     if any(u < 0 or u >= n for u in listed):
         raise InputError(f"batching_list must hold UAV indices in [0, {n - 1}]")
@@ -234,19 +250,34 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     on_list[listed] = True
     extra = []
     if time_model == "linear":
-        extra = _off_list_conflicts(pos, np.flatnonzero(~on_list), thr, time_model)
+        extra = _off_list_conflicts(pos, np.flatnonzero(~on_list), thr, time_model,
+                                    airborne_only)
         on_list[extra] = True
         listed += extra
     free = np.flatnonzero(~on_list)
-    groups = greedy_batches(listed, _adjacency_within(pos, listed, thr, time_model))
+    adjacency = _adjacency_within(pos, listed, thr, time_model, airborne_only)
+    if method == "greedy":
+        groups = greedy_batches(listed, adjacency)
+    else:
+        groups = dsatur_batches(_graph(sorted(set(listed)), adjacency))
     batches = ([free] if free.size else []) + [np.array(g, dtype=np.int64) for g in groups]
-    return Batches(tuple(batches), free_batch=bool(free.size), method="icdab greedy",
+    return Batches(tuple(batches), free_batch=bool(free.size), method=f"icdab {method}",
                    time_model=time_model, extra_listed=tuple(extra))
+
+
+def _graph(nodes, adjacency):
+    """The conflict graph of ``nodes`` from an adjacency list (networkx)."""
+    import networkx as nx
+
+    g = nx.Graph()
+    g.add_nodes_from(nodes)
+    g.add_edges_from((u, v) for u in nodes for v in adjacency[u] if u < v)
+    return g
 
 
 def baseline_batches(positions, collision_radius: float = 0.5, threshold: float | None = None,
                      report: CollisionReport | None = None, *,
-                     time_model: str = "samples") -> Batches:
+                     time_model: str = "samples", airborne_only: bool = False) -> Batches:
     """The standard baseline: batch every UAV involved in a collision, no avoidance.
 
     The UAVs involved in no collision fly first, as one batch; the involved
@@ -262,6 +293,9 @@ def baseline_batches(positions, collision_radius: float = 0.5, threshold: float 
         running it again).
     time_model : {'samples', 'linear'}
         Conflicts at the samples (the paper's rule) or in continuous time.
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out (when
+        ``report`` is not given).
 
     Returns
     -------
@@ -271,7 +305,8 @@ def baseline_batches(positions, collision_radius: float = 0.5, threshold: float 
     thr = distance_threshold(collision_radius, threshold)
     time_model = choice(time_model, "time_model", TIME_MODELS)
     if report is None:
-        report = detect_collisions(pos, collision_radius, threshold=thr, time_model=time_model)
+        report = detect_collisions(pos, collision_radius, threshold=thr, time_model=time_model,
+                                   airborne_only=airborne_only)
     elif report.time_model != time_model:
         raise InputError(f"report was made with time_model={report.time_model!r}, but "
                          f"time_model={time_model!r} was asked for")

@@ -55,6 +55,7 @@ __all__ = [
     "METHODS",
     "TIME_MODELS",
     "CollisionReport",
+    "airborne_mask",
     "detect_collisions",
     "distance_threshold",
 ]
@@ -264,6 +265,28 @@ class CollisionReport(SummaryDisplay):
         return items
 
 
+def airborne_mask(n_uavs: int, n_samples: int) -> np.ndarray:
+    """The airborne samples: every sample but each UAV's first and last (its pads).
+
+    The first and last samples of a path are its fixed take-off and landing
+    points, which no change of path moves (SPEC section 3). Detection with this
+    mask (``detect_collisions(..., airborne_only=True)``) is the study's
+    sensitivity case without the pad collisions, beyond the paper.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (n_uavs, n_samples)
+
+    Examples
+    --------
+    >>> airborne_mask(1, 4).astype(int).tolist()
+    [[0, 1, 1, 0]]
+    """
+    act = np.ones((int(n_uavs), int(n_samples)), dtype=bool)
+    act[:, 0] = act[:, -1] = False
+    return act
+
+
 def _shared_clock(t: np.ndarray) -> np.ndarray | None:
     """The one clock of ``times`` when every UAV's row is the same, else None."""
     if t.ndim == 1:
@@ -273,7 +296,7 @@ def _shared_clock(t: np.ndarray) -> np.ndarray | None:
 
 def detect_collisions(positions, collision_radius: float = 0.5, times=None, time_threshold=None, *,
                       threshold: float | None = None, active=None, method: str = "fast",
-                      time_model: str = "samples") -> CollisionReport:
+                      time_model: str = "samples", airborne_only: bool = False) -> CollisionReport:
     """Find every colliding pair of UAVs, its collision events and its closest approach.
 
     Implements the geometric check of the paper's section 3.3.1: two UAVs
@@ -314,6 +337,13 @@ def detect_collisions(positions, collision_radius: float = 0.5, times=None, time
         ``'linear'``: exact in continuous time for straight flight between
         consecutive samples; needs one clock shared by all UAVs, strictly
         increasing, at least 2 samples, and no ``time_threshold``.
+    airborne_only : bool
+        Leave out every UAV's first and last sample -- its fixed take-off and
+        landing points, where it stands on its pad -- as a sensitivity case
+        beyond the paper (:func:`airborne_mask`, combined with ``active``). In
+        ``'linear'`` that also leaves out the first and last interval (the
+        take-off and landing segments): just after take-off two UAVs whose
+        pads are closer than the threshold still are, by continuity.
 
     Returns
     -------
@@ -373,6 +403,9 @@ def detect_collisions(positions, collision_radius: float = 0.5, times=None, time
                              f"{act.dtype} {act.shape}")
     else:
         act = None
+    if airborne_only:
+        air = airborne_mask(n, s)
+        act = air if act is None else act & air
     if linear:
         return _detect_linear(pos, thr, radius, act, method, report_clock)
     same_sample = clock is None

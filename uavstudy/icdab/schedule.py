@@ -106,7 +106,8 @@ def _merged_clock(n_samples: int, launches: np.ndarray) -> np.ndarray:
     return t[keep]
 
 
-def _resampled(pos: np.ndarray, bidx: np.ndarray, m: float, clock: np.ndarray, ground: str):
+def _resampled(pos: np.ndarray, bidx: np.ndarray, m: float, clock: np.ndarray, ground: str,
+               airborne_only: bool = False):
     """Every path at the merged breakpoints: straight between its own samples."""
     n, s, _ = pos.shape
     out = np.empty((n, clock.size, 3))
@@ -117,6 +118,8 @@ def _resampled(pos: np.ndarray, bidx: np.ndarray, m: float, clock: np.ndarray, g
         near = np.round(local)
         local = np.where(np.abs(local - near) < 1e-9, near, local)  # its own samples exactly
         inside = (local >= 0) & (local <= s - 1)
+        if airborne_only:  # the take-off and landing segments left out
+            inside = (local >= 1) & (local <= s - 2)
         at = np.clip(local, 0, s - 1)
         k = np.minimum(np.floor(at).astype(np.int64), s - 1)
         frac = np.where(k == s - 1, 0.0, at - k)[None, :, None]
@@ -128,7 +131,8 @@ def _resampled(pos: np.ndarray, bidx: np.ndarray, m: float, clock: np.ndarray, g
 
 
 def schedule_positions(positions, batches, delay_samples, ground: str = "absent", *,
-                       time_model: str = "samples", return_times: bool = False):
+                       time_model: str = "samples", return_times: bool = False,
+                       airborne_only: bool = False):
     """Every UAV on one clock, batch ``b`` launched ``b * delay_samples`` samples late.
 
     Parameters
@@ -144,6 +148,11 @@ def schedule_positions(positions, batches, delay_samples, ground: str = "absent"
     return_times : bool
         Also return the time of each column, in samples from the first
         take-off (``0, 1, 2, ...`` for a whole delay).
+    airborne_only : bool
+        A UAV is in the airspace from its second to its last-but-one sample
+        only: its fixed take-off and landing samples (in continuous time, its
+        take-off and landing segments) are left out, the study's sensitivity
+        case without pad collisions. Needs ``ground='absent'``.
 
     Returns
     -------
@@ -176,15 +185,16 @@ def schedule_positions(positions, batches, delay_samples, ground: str = "absent"
     time_model = choice(time_model, "time_model", TIME_MODELS)
     m = _delay(delay_samples, time_model)
     ground = choice(ground, "ground", GROUND_RULES)
+    airborne_only = _airborne(airborne_only, ground)
     bidx = _batch_index(batches, n)
     if isinstance(m, float):
         clock = _merged_clock(s, np.arange(int(bidx.max()) + 1) * m)
-        out, active = _resampled(pos, bidx, m, clock, ground)
+        out, active = _resampled(pos, bidx, m, clock, ground, airborne_only)
         return (out, active, clock) if return_times else (out, active)
     total = s + int(bidx.max()) * m
     launch = bidx * m
     idx = np.arange(total)[None, :] - launch[:, None]  # local sample of each UAV
-    active = (idx >= 0) & (idx < s)
+    active = (idx >= 1) & (idx < s - 1) if airborne_only else (idx >= 0) & (idx < s)
     local = np.clip(idx, 0, s - 1)
     out = np.take_along_axis(pos, local[:, :, None], axis=1)
     if ground == "present":
@@ -317,7 +327,7 @@ class ScheduleResult(SummaryDisplay):
 def verify_schedule(positions, batches, delay_samples, collision_radius: float = 0.5,
                     threshold: float | None = None, ground: str = "absent",
                     method: str = "fast", *, time_model: str = "samples",
-                    times=None) -> CollisionReport:
+                    times=None, airborne_only: bool = False) -> CollisionReport:
     """Detection over all UAVs of a schedule together: the schedule's safety check.
 
     Parameters
@@ -337,6 +347,9 @@ def verify_schedule(positions, batches, delay_samples, collision_radius: float =
     times : array_like, shape (n_samples,), optional
         Uniform sample times of the paths, seconds: the report's times are then
         seconds from the first take-off (else samples from it).
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out (see
+        :func:`schedule_positions`).
 
     Returns
     -------
@@ -345,7 +358,8 @@ def verify_schedule(positions, batches, delay_samples, collision_radius: float =
         (sample 0 = first take-off).
     """
     g, active, clock = schedule_positions(positions, batches, delay_samples, ground,
-                                          time_model=time_model, return_times=True)
+                                          time_model=time_model, return_times=True,
+                                          airborne_only=airborne_only)
     if times is not None:
         clock = clock * sample_period(times)
     return detect_collisions(g, collision_radius, threshold=threshold,
@@ -355,7 +369,7 @@ def verify_schedule(positions, batches, delay_samples, collision_radius: float =
 
 def collision_curve(positions, batches, max_delay_samples: int, collision_radius: float = 0.5,
                     threshold: float | None = None, ground: str = "absent", *,
-                    time_model: str = "samples"):
+                    time_model: str = "samples", airborne_only: bool = False):
     """Colliding pairs of the whole schedule for every delay 0 .. ``max_delay_samples``.
 
     At the samples only: the curve is read at once from every pair of close
@@ -373,6 +387,8 @@ def collision_curve(positions, batches, max_delay_samples: int, collision_radius
     ground : {'present', 'absent'}
     time_model : {'samples'}
         ``'linear'`` is refused with one line (see above).
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out.
 
     Returns
     -------
@@ -388,6 +404,7 @@ def collision_curve(positions, batches, max_delay_samples: int, collision_radius
     n, s, _ = pos.shape
     big_m = positive_int(max_delay_samples, "max_delay_samples", minimum=0)
     ground = choice(ground, "ground", GROUND_RULES)
+    airborne_only = _airborne(airborne_only, ground)
     thr = distance_threshold(collision_radius, threshold)
     bidx = _batch_index(batches, n)
     thr2 = thr * thr
@@ -401,6 +418,8 @@ def collision_curve(positions, batches, max_delay_samples: int, collision_radius
     a, b = a[keep], b[keep]
     ua, sa, ub, sb = a // s, a % s, b // s, b % s
     keep = ua != ub
+    if airborne_only:
+        keep &= (sa > 0) & (sa < s - 1) & (sb > 0) & (sb < s - 1)
     ua, sa, ub, sb = ua[keep], sa[keep], ub[keep], sb[keep]
     pa, pb = bidx[ua], bidx[ub]
     same = pa == pb
@@ -499,7 +518,8 @@ def _close(points: np.ndarray, bidx: np.ndarray, thr2: float) -> set:
 def smallest_safe_delay(positions, batches, times=None, collision_radius: float = 0.5,
                         threshold: float | None = None, ground: str = "absent",
                         max_delay: float | None = None, *,
-                        time_model: str = "samples") -> ScheduleResult:
+                        time_model: str = "samples",
+                        airborne_only: bool = False) -> ScheduleResult:
     """The smallest whole-sample delay between batches that makes the schedule collision-free.
 
     Beyond the paper (SPEC section 3). Safe means that detection over all
@@ -527,6 +547,9 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
         increasing order, each with a continuous-time detection over the whole
         schedule; when some batch holds a conflict in continuous time no delay
         can be safe, and the search stops at once.
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out of every
+        check (the sensitivity case; needs ``ground='absent'``).
 
     Returns
     -------
@@ -543,13 +566,15 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
     dt = sample_period(times)
     ground = choice(ground, "ground", GROUND_RULES)
     time_model = choice(time_model, "time_model", TIME_MODELS)
+    airborne_only = _airborne(airborne_only, ground)
     if max_delay is None:
         big_m = s
     else:
         big_m = int(np.floor(real(max_delay, "max_delay", minimum=0.0) / dt + 1e-9))
     bidx = _batch_index(batches, n)
     n_batches = int(bidx.max()) + 1
-    curve, within, pads = collision_curve(pos, batches, big_m, collision_radius, threshold, ground)
+    curve, within, pads = collision_curve(pos, batches, big_m, collision_radius, threshold, ground,
+                                          airborne_only=airborne_only)
     if n_batches == 1:
         zero = [0] if curve[0] == 0 else []
     else:
@@ -558,7 +583,7 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
 
     def check(m):
         return verify_schedule(pos, batches, m, collision_radius, threshold, ground,
-                               time_model=time_model, times=times)
+                               time_model=time_model, times=times, airborne_only=airborne_only)
 
     checks = []
     if time_model == "samples":
@@ -570,7 +595,7 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
                                f"{report.n_pairs} != {int(curve[checked])}")
         checks.append((checked, report.n_pairs))
     else:
-        within = _within_batch_pairs(pos, bidx, collision_radius, threshold, ground)
+        within = _within_batch_pairs(pos, bidx, collision_radius, threshold, airborne_only)
         m, report = None, None
         for candidate in (zero if within == 0 else []):
             rep = check(candidate)
@@ -594,12 +619,20 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
         flight_time=(s - 1) * dt, time_model=time_model, checks=tuple(checks))
 
 
-def _within_batch_pairs(pos, bidx, collision_radius, threshold, ground) -> int:
+def _within_batch_pairs(pos, bidx, collision_radius, threshold, airborne_only) -> int:
     """Pairs of one batch that conflict in continuous time (the same at every delay)."""
     total = 0
     for b in range(int(bidx.max()) + 1):
         members = np.flatnonzero(bidx == b)
         if members.size > 1:
             total += detect_collisions(pos[members], collision_radius, threshold=threshold,
-                                       time_model="linear").n_pairs
+                                       time_model="linear", airborne_only=airborne_only).n_pairs
     return total
+
+
+def _airborne(airborne_only, ground: str) -> bool:
+    """``airborne_only`` as a bool; it needs UAVs absent from the airspace on the ground."""
+    if airborne_only and ground == "present":
+        raise InputError("airborne_only leaves the pads out of the checks; it needs "
+                         "ground='absent' (a UAV waiting on its pad is not airborne)")
+    return bool(airborne_only)
