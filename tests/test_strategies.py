@@ -6,7 +6,8 @@ import pytest
 
 from uavstudy import InputError
 from uavstudy.data import AssumptionWarning, generate_swarm
-from uavstudy.icdab import (AwayFromOther, Direction, Padding, TrianglePadding, VerticalLift,
+from uavstudy.icdab import (AwayFromOther, Direction, Padding, SmoothPadding, TrianglePadding,
+                            VerticalLift,
                             avoid_collisions, direction_names, get_direction, get_padding,
                             padding_array, padding_names, padding_window, register_direction,
                             register_padding, run_icdab)
@@ -136,7 +137,8 @@ def test_the_triangle_never_moves_the_fixed_samples(alignment, fixed):
 
 
 def test_builtin_names_and_their_objects():
-    assert padding_names() == ("triangle",)
+    assert padding_names() == ("triangle", "smooth")
+    assert isinstance(get_padding("smooth"), SmoothPadding)
     assert direction_names() == ("z", "away")
     assert isinstance(get_padding("triangle"), TrianglePadding)
     assert isinstance(get_direction("z"), VerticalLift) and get_direction("z").vertical

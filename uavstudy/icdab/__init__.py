@@ -17,6 +17,7 @@ from .batching import dsatur_batches
 from .batching import greedy_batches
 from .batching import icdab_batches
 from .detection import CollisionReport
+from .detection import airborne_mask
 from .detection import detect_collisions
 from .detection import distance_threshold
 from .pipeline import ICDABResult
@@ -33,6 +34,7 @@ from .schedule import verify_schedule
 from .strategies import AwayFromOther
 from .strategies import Direction
 from .strategies import Padding
+from .strategies import SmoothPadding
 from .strategies import TrianglePadding
 from .strategies import VerticalLift
 from .strategies import direction_names
@@ -53,8 +55,10 @@ __all__ = [
     "ICDABResult",
     "Padding",
     "ScheduleResult",
+    "SmoothPadding",
     "TrianglePadding",
     "VerticalLift",
+    "airborne_mask",
     "apply_padding",
     "avoid_collisions",
     "baseline_batches",

@@ -31,7 +31,11 @@ The rules where the paper is silent (SPEC section 3):
   the 3-D unit vector from UAV2 to UAV1 at the collision sample (straight up
   where the two coincide).
 
-Collisions are checked at the samples (the paper's rule).
+Collisions are checked at the samples (the paper's rule), as the paper's
+avoidance does. Beyond the paper, ``airborne_only=True`` leaves every UAV's
+fixed take-off and landing samples out of those checks (a sensitivity case:
+what avoidance leaves when the pad collisions do not count), and
+``padding="smooth"`` is a lift sized to the flight model's limits.
 """
 from __future__ import annotations
 
@@ -46,9 +50,9 @@ from .._display import SummaryDisplay
 from ..data import TrajectorySet, as_positions, as_trajectories
 from ..data.convert import Trajectories
 from .detection import CollisionReport, _sq, detect_collisions, distance_threshold
-from .strategies import (ALIGNMENTS, AwayFromOther, Direction, Padding, TrianglePadding,
-                         VerticalLift, get_direction, get_padding, padding_array, padding_window,
-                         strategy_record)
+from .strategies import (ALIGNMENTS, AwayFromOther, Direction, Padding, SmoothPadding,
+                         TrianglePadding, VerticalLift, get_direction, get_padding, padding_array,
+                         padding_window, strategy_record)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -70,7 +74,7 @@ MODES = ("modified", "standard")
 #: The built-in directions (``uavstudy.icdab.direction_names()`` lists every registered one).
 DIRECTIONS = ("z", "away")
 DEFAULT_BUDGET = 20_000
-_BUILTIN = (TrianglePadding, VerticalLift, AwayFromOther)
+_BUILTIN = (TrianglePadding, SmoothPadding, VerticalLift, AwayFromOther)
 
 
 def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int,
@@ -296,7 +300,8 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
                      k: int = 5, padding: str | Padding = "triangle",
                      direction: str | Direction = "z", alignment: str = "centred",
                      threshold: float | None = None, budget: int = DEFAULT_BUDGET,
-                     max_passes: int = 1000, times: Any = None) -> AvoidanceResult:
+                     max_passes: int = 1000, times: Any = None,
+                     airborne_only: bool = False) -> AvoidanceResult:
     """Run the paper's collision avoidance over a swarm.
 
     Paper section 3.3.2 (standard avoidance, and the modified one with a
@@ -317,7 +322,10 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
         Half-width of the padding window, samples (>= 1; authors 5).
     padding : str or Padding
         The shape of a manoeuvre: a registered name (``'triangle'``, the
-        paper's padding array) or an instance (:mod:`.strategies`).
+        paper's padding array; ``'smooth'``, the flyable one of
+        :mod:`.smooth`) or an instance (:mod:`.strategies`). Its
+        :meth:`~.strategies.Padding.prepare` is called once, before the first
+        manipulation, with the paths and the limit (None in standard mode).
     direction : str or Direction
         ``'z'`` (the paper: straight up), ``'away'``, another registered name,
         or an instance.
@@ -330,6 +338,10 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
         Safety cap on sweeps (>= 1).
     times : array_like, shape (n_samples,), optional
         Sample times of a bare array, seconds (a set or a file carries its own).
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out of every
+        check (:func:`.detection.airborne_mask`): the study's sensitivity case
+        without the pad collisions, beyond the paper.
 
     Returns
     -------
@@ -365,11 +377,13 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
     pos = np.array(positions, dtype=float, copy=True)
     height = 2.0 * radius + safe
     cap = limit if mode == "modified" else None
+    air = bool(airborne_only)
+    pad = pad.prepare(pos, clock, limit=cap, vertical=way.vertical)
 
-    before = detect_collisions(pos, radius, threshold=thr)
+    before = detect_collisions(pos, radius, threshold=thr, airborne_only=air)
     fixed = pad.fixed_samples(s, height=height, k=k, times=clock, alignment=alignment)
     unremovable = _unremovable_pairs(before, fixed)
-    checker = _ZChecker(pos, thr) if way.vertical else _FullChecker(pos, thr)
+    checker = _ZChecker(pos, thr, air) if way.vertical else _FullChecker(pos, thr, air)
 
     counts = np.zeros(n, dtype=np.int64)
     listed = np.zeros(n, dtype=bool)
@@ -415,14 +429,14 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
             converged = True
             break
 
-    remaining = detect_collisions(pos, radius, threshold=thr)
+    remaining = detect_collisions(pos, radius, threshold=thr, airborne_only=air)
     pad_name, pad_config = strategy_record(pad, padding)
     way_name, way_config = strategy_record(way, direction)
     params = {"collision_radius": radius, "safe_distance": safe, "threshold": thr, "mode": mode,
               "limit": limit if mode == "modified" else None, "k": k, "padding": pad_name,
               "padding_config": pad_config, "direction": way_name,
               "direction_config": way_config, "alignment": alignment,
-              "budget": budget if mode == "standard" else None}
+              "budget": budget if mode == "standard" else None, "airborne_only": air}
     pos.setflags(write=False)
     return AvoidanceResult(
         positions=pos, mode=mode, converged=converged, manipulations=counts,
@@ -444,8 +458,9 @@ def _unremovable_pairs(report: CollisionReport, fixed: np.ndarray) -> np.ndarray
 class _FullChecker:
     """Checks one UAV against all others at every sample (any direction of change)."""
 
-    def __init__(self, pos: np.ndarray, thr: float) -> None:
+    def __init__(self, pos: np.ndarray, thr: float, airborne_only: bool = False) -> None:
         self.pos, self.thr2 = pos, thr * thr
+        self.airborne_only = airborne_only
 
     def suspects(self, listed: np.ndarray) -> Any:
         """UAVs a sweep visits: all, in index order."""
@@ -456,6 +471,8 @@ class _FullChecker:
         hit = _sq(d[..., 0], d[..., 1], d[..., 2]) < self.thr2
         hit[u] = False
         hit[listed] = False
+        if self.airborne_only:
+            hit[:, [0, -1]] = False
         rows = np.flatnonzero(hit.any(axis=1))
         if rows.size == 0:
             return None
@@ -475,13 +492,13 @@ class _ZChecker:
     ``dx*dx + dy*dy + dz*dz``, so the answer is the same as a full check.
     """
 
-    def __init__(self, pos: np.ndarray, thr: float) -> None:
+    def __init__(self, pos: np.ndarray, thr: float, airborne_only: bool = False) -> None:
         self.pos, self.thr2 = pos, thr * thr
         n = pos.shape[0]
         flat = pos.copy()
         flat[:, :, 2] = 0.0
         # horizontally close (i, j, s)
-        ev = detect_collisions(flat, 0.5 * thr, threshold=thr).events
+        ev = detect_collisions(flat, 0.5 * thr, threshold=thr, airborne_only=airborne_only).events
         i, j, smp = ev[:, 0], ev[:, 1], ev[:, 2]
         u = np.concatenate([i, j])
         v = np.concatenate([j, i])

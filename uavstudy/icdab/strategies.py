@@ -8,7 +8,11 @@ A manoeuvre of collision avoidance has two parts, each a small strategy object:
 
 The paper's manoeuvre is the :class:`TrianglePadding` (``"triangle"``) lifted
 straight up by :class:`VerticalLift` (``"z"``); :class:`AwayFromOther`
-(``"away"``) is the study's 3-D option (SPEC section 3). A new strategy is a
+(``"away"``) is the study's 3-D option (SPEC section 3), and
+:class:`~uavstudy.icdab.smooth.SmoothPadding` (``"smooth"``) its flyable
+padding, sized to the flight model's limits. A padding that depends on the
+swarm or on the manipulation limit sizes itself in :meth:`Padding.prepare`,
+which avoidance calls once before it starts. A new strategy is a
 subclass that defines one method, made known by name with
 :func:`register_padding` or :func:`register_direction`::
 
@@ -42,6 +46,7 @@ __all__ = [
     "AwayFromOther",
     "Direction",
     "Padding",
+    "SmoothPadding",
     "TrianglePadding",
     "VerticalLift",
     "direction_names",
@@ -139,6 +144,33 @@ class Padding(ABC):
         from its profiles (:meth:`fixed_samples`): a pair colliding there
         cannot be separated by any manoeuvre.
         """
+
+    def prepare(self, positions: np.ndarray, times: np.ndarray | None, *, limit: int | None,
+                vertical: bool = True) -> "Padding":
+        """The padding to use on this swarm (called once by avoidance, before it starts).
+
+        A padding whose shape depends on the swarm or on the manipulation limit
+        (for instance :class:`SmoothPadding`, sized from what the flight
+        model's limits leave to the swarm) returns a sized copy; the default
+        returns ``self`` unchanged.
+
+        Parameters
+        ----------
+        positions : numpy.ndarray, shape (n_uavs, n_samples, 3)
+            The paths before avoidance (read only).
+        times : numpy.ndarray, shape (n_samples,), or None
+            Their sample times, seconds (None when unknown and not needed).
+        limit : int or None
+            Manipulations allowed per UAV (modified avoidance), or None when
+            there is no limit (standard avoidance).
+        vertical : bool
+            The lift direction moves altitudes only.
+
+        Returns
+        -------
+        Padding
+        """
+        return self
 
     def fixed_samples(self, n_samples: int, *, height: float, k: int, times: np.ndarray | None,
                       alignment: str) -> np.ndarray:
@@ -482,5 +514,9 @@ def strategy_record(strategy: Padding | Direction, given: str | Padding | Direct
 
 
 register_padding("triangle", TrianglePadding())
+# the flyable padding, beyond the paper: its own module, on the interface above
+from .smooth import SmoothPadding  # noqa: E402
+
+register_padding("smooth", SmoothPadding())
 register_direction("z", VerticalLift())
 register_direction("away", AwayFromOther())
