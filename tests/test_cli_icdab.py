@@ -18,7 +18,10 @@ def data_file(tmp_path_factory):
 
 
 def _run(capsys, *argv):
-    code = main([str(a) for a in argv])
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse refuses a value before the command runs
+        code = exc.code
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -69,6 +72,63 @@ def test_out_dir_writes_safe_batches(capsys, tmp_path, data_file):
     assert json.loads(out)["batching"]["sizes"] == [len(b) for b in batches]
     assert json.loads(out)["written_files"] == [str(tmp_path / "trajectories_after_avoidance.npz"),
                                                 str(tmp_path / "batches.json")]
+
+
+def _shifted_by_hand(positions, batches, delay_samples):
+    """Every UAV on one clock, batch b launched b * delay samples late, and where it is in the air.
+
+    Written here, not taken from the pipeline, so that the check below is independent of it.
+    """
+    n, s, _ = positions.shape
+    total = s + (len(batches) - 1) * delay_samples
+    out = np.zeros((n, total, 3))
+    active = np.zeros((n, total), dtype=bool)
+    for b, members in enumerate(batches):
+        start = b * delay_samples
+        for u in members:
+            out[u, :start] = positions[u, 0]
+            out[u, start:start + s] = positions[u]
+            out[u, start + s:] = positions[u, -1]
+            active[u, start:start + s] = True
+    return out, active
+
+
+@pytest.mark.parametrize("padding", ["triangle", "smooth"])
+def test_out_dir_schedule_is_collision_free_in_continuous_time(capsys, tmp_path, data_file,
+                                                                padding):
+    # the default command: continuous time; the written files, reloaded and checked by the
+    # all-pairs closed-form reference over the whole shifted schedule
+    code, out, err = _run(capsys, "icdab", "--data", data_file, "--out-dir", tmp_path, "--json",
+                          "--padding", padding)
+    assert code == 0 and err == ""
+    rec = json.loads(out)
+    assert rec["verification"]["time_model"] == "linear" and rec["verification"]["safe"]
+    after = load_trajectories(tmp_path / "trajectories_after_avoidance.npz")
+    written = json.loads((tmp_path / "batches.json").read_text())
+    assert written["time_model"] == "linear" and written["safe"] is True
+    dt = float(after.times[1] - after.times[0])
+    m = written["delay_samples"]
+    assert m * dt == written["delay_s"] == rec["verification"]["delay_s"]
+    g, active = _shifted_by_hand(after.positions, written["batches"], m)
+    check = detect_collisions(g, 0.5, active=active, method="brute", time_model="linear")
+    assert check.n_pairs == 0
+    # and the same schedule one sample sooner is not safe (the delay is the smallest)
+    g, active = _shifted_by_hand(after.positions, written["batches"], m - 1)
+    assert detect_collisions(g, 0.5, active=active, method="brute",
+                             time_model="linear").n_pairs > 0
+
+
+def test_the_paper_reading_is_checked_at_the_samples(capsys, data_file):
+    code, out, _ = _run(capsys, "icdab", "--data", data_file, "--json", "--time-model", "samples")
+    rec = json.loads(out)
+    assert code == 0 and rec["parameters"]["time_model"] == "samples"
+    assert rec["verification"]["time_model"] == "samples"
+    assert rec["batching"]["time_model"] == rec["baseline_batching"]["time_model"] == "samples"
+    assert rec["detection"]["time_model"] == "samples"
+    assert rec["detection_linear"]["time_model"] == "linear"
+    # continuous time sees every pair the samples see
+    assert set(map(tuple, rec["detection"]["pairs"])) <= set(map(tuple,
+                                                                 rec["detection_linear"]["pairs"]))
 
 
 def test_save_is_a_deprecated_alias_of_out_dir(capsys, tmp_path, data_file):
@@ -127,6 +187,9 @@ def _wrong_shape_file(tmp_path):
     (["--k", "0"], "--k"),
     (["--threshold", "-2"], "threshold"),
     (["--budget", "0"], "budget"),
+    (["--time-model", "exact"], "time-model"),
+    (["--padding", "round"], "padding"),
+    (["--airborne-only", "--ground", "present"], "airborne-only"),
 ])
 def test_bad_values_exit_2_without_writing(capsys, tmp_path, data_file, extra, match):
     code, out, err = _run(capsys, "icdab", "--data", data_file, "--out-dir", tmp_path, *extra)
@@ -197,7 +260,7 @@ def test_help_lists_every_option(capsys):
     assert exc.value.code == 0
     for flag in ("--data", "--collision-radius", "--safe-distance", "--limit", "--mode",
                  "--out-dir", "--json", "--threshold", "--k", "--padding", "--direction",
-                 "--alignment", "--ground", "--budget"):
+                 "--alignment", "--ground", "--budget", "--time-model", "--airborne-only"):
         assert flag in out
     assert "--save" not in out  # the old spelling works but is not advertised
     with pytest.raises(SystemExit):

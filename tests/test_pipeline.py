@@ -20,8 +20,10 @@ def _check_batches(result):
     thr = result.parameters["threshold"]
     members = sorted(np.concatenate(result.batches.batches).tolist())
     assert members == list(range(result.trajectories.n_uavs))
+    model = result.parameters["time_model"]
     for b in result.batches.batches:
-        assert detect_collisions(pos[b], 0.5, threshold=thr, method="brute").n_pairs == 0
+        assert detect_collisions(pos[b], 0.5, threshold=thr, method="brute",
+                                 time_model=model).n_pairs == 0
 
 
 def test_modified_run(swarm):
@@ -120,23 +122,28 @@ def test_cascade_example_is_what_it_says():
 
     path = Path(__file__).resolve().parents[1] / "data" / "swarm_minjerk.npz"
     swarm = load_trajectories(path)
-    e = cascade_example(swarm, 0.5, 0.5, 2.9)
-    assert e is not None
-    before = detect_collisions(swarm, 0.5, method="brute")
-    first = dict(zip(map(tuple, before.pairs.tolist()), before.first_samples().tolist()))
-    u1, u2, u3 = e["uav1"], e["uav2"], e["uav3"]
-    assert first[(u1, u2)] == e["sample"] and (min(u1, u3), max(u1, u3)) not in first
+    for model in ("samples", "linear"):
+        e = cascade_example(swarm, 0.5, 0.5, 2.9, time_model=model)
+        assert e is not None
+        before = detect_collisions(swarm, 0.5, method="brute", time_model=model)
+        first = dict(zip(map(tuple, before.pairs.tolist()), before.first_samples().tolist()))
+        u1, u2, u3 = e["uav1"], e["uav2"], e["uav3"]
+        assert first[(min(u1, u2), max(u1, u2))] == e["sample"]
+        assert (min(u1, u3), max(u1, u3)) not in first
 
-    def partners(p):
-        d = np.linalg.norm(p - p[u1], axis=-1) < 1.0
-        d[u1] = False
-        return set(np.flatnonzero(d.any(axis=1)).tolist())
+        def partners(p):
+            # checked by the brute-force reference, UAV1 against every other UAV
+            r = detect_collisions(p, 0.5, method="brute", time_model=model)
+            return {int(j if i == u1 else i) for i, j in r.pairs.tolist() if u1 in (i, j)}
 
-    original = partners(swarm.positions)
-    assert u3 in partners(e["large_positions"]) - original
-    assert not partners(e["small_positions"]) - original
-    changed = np.flatnonzero(np.any(e["large_positions"] != swarm.positions, axis=(1, 2)))
-    assert changed.tolist() == [u1]
+        original = partners(swarm.positions)
+        small, large = partners(e["small_positions"]), partners(e["large_positions"])
+        # either lift clears UAV2 everywhere; only the large one runs into a new UAV3
+        assert u2 in original and u2 not in small and u2 not in large
+        assert u3 in large - original and not small - original
+        assert e["small_uav2_m"] >= 1.0 and e["large_uav3_m"] < 1.0
+        changed = np.flatnonzero(np.any(e["large_positions"] != swarm.positions, axis=(1, 2)))
+        assert changed.tolist() == [u1]
 
 
 def test_results_read_well_in_a_notebook(swarm):
@@ -229,3 +236,56 @@ def test_the_memory_estimate_is_a_lower_bound_of_the_peak(swarm):
     finally:
         tracemalloc.stop()
     assert avoidance_memory(70, 201) < icdab_memory(70, 201) <= peak
+
+
+# --- time models through the pipeline -----------------------------------------------------
+def test_the_default_run_is_safe_in_continuous_time(swarm):
+    r = run_icdab(swarm, 0.5, 0.5)
+    assert r.parameters["time_model"] == "linear" == r.batches.time_model == r.baseline.time_model
+    assert r.schedule.time_model == "linear" and r.schedule.safe
+    _check_batches(r)
+    # both detections of the input paths; continuous time sees every pair the samples see
+    assert r.detection.time_model == "samples" and r.detection_linear.time_model == "linear"
+    assert set(map(tuple, r.detection.pairs.tolist())) <= set(map(tuple,
+                                                                  r.detection_linear.pairs.tolist()))
+    ref = detect_collisions(r.avoidance.positions, 0.5, method="brute", time_model="linear")
+    np.testing.assert_array_equal(r.remaining_linear.pairs, ref.pairs)
+    # the baseline batches every UAV in a continuous-time conflict
+    assert sorted(np.concatenate(r.baseline.batches[1:]).tolist()) == \
+        r.detection_linear.uavs.tolist()
+
+
+def test_the_paper_reading_is_the_samples(swarm):
+    lin = run_icdab(swarm, 0.5, 0.5, verify=False)
+    smp = run_icdab(swarm, 0.5, 0.5, verify=False, time_model="samples")
+    _check_batches(smp)
+    # avoidance is the paper's rule at the samples in both
+    np.testing.assert_array_equal(lin.avoidance.positions, smp.avoidance.positions)
+    assert smp.batches_in("linear").sizes == lin.batches.sizes
+    assert lin.batches_in("samples").sizes == smp.batches.sizes
+    assert lin.baseline_in("samples").sizes == smp.baseline.sizes
+    assert smp.baseline_in("linear").sizes == lin.baseline.sizes
+    assert lin.remaining_in("samples") is lin.avoidance.remaining
+    ds = lin.batches_in("linear", method="dsatur")
+    assert ds.method == "icdab dsatur" and sum(ds.sizes) == 70
+    assert ds.batches[0].tolist() == lin.batches.batches[0].tolist()  # the same free batch
+
+
+def test_airborne_only_through_the_pipeline(swarm):
+    r = run_icdab(swarm, 0.5, 0.5, airborne_only=True)
+    assert r.parameters["airborne_only"] and r.avoidance.parameters["airborne_only"]
+    assert r.avoidance.unremovable_pairs.shape[0] == 0  # no pad collision is counted
+    assert r.schedule.safe
+    air = detect_collisions(swarm, 0.5, airborne_only=True)
+    np.testing.assert_array_equal(r.detection.pairs, air.pairs)
+    with pytest.raises(InputError, match="ground='absent'"):
+        run_icdab(swarm, airborne_only=True, ground="present")
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"time_model": "exact"}, "time_model"),
+    ({"padding": "round"}, "padding"),
+])
+def test_bad_time_model_or_padding_fails_before_work(swarm, kwargs, match):
+    with pytest.raises(InputError, match=match):
+        run_icdab(swarm, **kwargs)

@@ -17,7 +17,8 @@ BATCHES = "batches.json"
 # The library's names, written out so that building the parser imports nothing heavy
 # (tests/test_cli_icdab.py checks that they agree with uavstudy.icdab).
 MODES = ("modified", "standard")
-PADDINGS = ("triangle",)
+PADDINGS = ("triangle", "smooth")
+TIME_MODELS = ("samples", "linear")
 DIRECTIONS = ("z", "away")
 ALIGNMENTS = ("centred", "as_coded")
 GROUND_RULES = ("present", "absent")
@@ -44,8 +45,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         p.add_argument("--k", type=int_arg, default=5, metavar="K",
                        help="half-width of the padding window, samples, >= 1 (default: 5)")
         p.add_argument("--padding", choices=PADDINGS, default="triangle",
-                       help="shape of a manoeuvre: triangle is the paper's padding array "
-                            "(default: triangle)")
+                       help="shape of a manoeuvre: triangle is the paper's padding array; "
+                            "smooth a lift sized to the flight model's speed and acceleration "
+                            "limits (beyond the paper) (default: triangle)")
         p.add_argument("--direction", choices=DIRECTIONS, default="z",
                        help="z lifts UAV1 (the paper); away moves it along the 3-D line "
                             "from UAV2 (default: z)")
@@ -56,6 +58,16 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="before launch a UAV waits on its start point and after landing "
                             "stays at its destination (present), or is not in the airspace "
                             "(absent) (default: absent)")
+        p.add_argument("--time-model", dest="time_model", choices=TIME_MODELS,
+                       default="linear",
+                       help="where the batching and the schedule check distances: linear, in "
+                            "continuous time for straight flight between samples; samples, at "
+                            "the samples only (the paper's reading); avoidance always follows "
+                            "the paper's rule at the samples (default: linear)")
+        p.add_argument("--airborne-only", dest="airborne_only", action="store_true",
+                       help="leave every UAV's fixed take-off and landing samples out of the "
+                            "checks: a sensitivity case without the pad collisions (needs "
+                            "--ground absent)")
         p.add_argument("--no-verify", dest="verify", action="store_false",
                        help="skip the search for a safe delay between batches")
 
@@ -65,7 +77,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "taking off together), avoid them with the padding array, tracking array "
                     "and batching list, batch the UAVs greedily, and search the smallest delay "
                     "between batches that makes the whole schedule collision-free, checked by "
-                    "detection over all UAVs together. Collisions are checked at the samples.")
+                    "detection over all UAVs together. Avoidance checks the samples (the "
+                    "paper's rule); the batching and the schedule are checked in continuous "
+                    "time, for straight flight between samples, unless --time-model samples.")
     common(p)
     p.add_argument("--mode", choices=MODES, default="modified",
                    help="modified: at most --limit manipulations per UAV; standard: no limit, "
@@ -75,7 +89,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         f"(default: {DEFAULT_BUDGET})")
     p.add_argument("--out-dir", default=None, metavar="DIR",
                    help=f"existing folder to write {AFTER_AVOIDANCE} (the paths after avoidance) "
-                        f"and {BATCHES} (each batch's UAV indices, 0-based)")
+                        f"and {BATCHES} (each batch's UAV indices, 0-based, and the delay "
+                        f"between batches)")
     add_alias(p, "--save", "--out-dir", dest="out_dir", metavar="DIR")
     add_json_flag(p)
     p.set_defaults(func=_icdab)
@@ -109,6 +124,11 @@ def _check_common(args: argparse.Namespace) -> None:
         positive(args.safe_distance, "--safe-distance")
     positive_int(args.limit, "--limit")
     positive_int(args.k, "--k")
+    if args.airborne_only and args.ground == "present":
+        from .._checks import InputError
+
+        raise InputError("--airborne-only leaves the pads out of the checks; it needs "
+                         "--ground absent (a UAV waiting on its pad is not airborne)")
 
 
 def _writable_folder(path: str | Path, flag: str) -> Path:
@@ -156,13 +176,20 @@ def _icdab(args: argparse.Namespace) -> int:
     result = run_icdab(swarm, args.collision_radius, args.safe_distance, limit=args.limit,
                        mode=args.mode, k=args.k, padding=args.padding, direction=args.direction,
                        alignment=args.alignment, threshold=args.threshold, ground=args.ground,
-                       budget=args.budget, verify=args.verify)
+                       budget=args.budget, verify=args.verify, time_model=args.time_model,
+                       airborne_only=args.airborne_only)
     summary = {"data": str(args.data), **result.summary()}
     if folder is not None:
         after = result.after_avoidance()
+        sched = result.schedule
         record = {"batches": result.batches.as_lists(), "sizes": result.batches.sizes,
-                  "free_batch": result.batches.free_batch, "parameters": result.parameters,
-                  "data": str(args.data), "n_uavs": swarm.n_uavs}
+                  "free_batch": result.batches.free_batch,
+                  "delay_s": None if sched is None else sched.delta,
+                  "delay_samples": None if sched is None else sched.delay_samples,
+                  "safe": None if sched is None else bool(sched.safe),
+                  "time_model": result.time_model, "ground": result.parameters["ground"],
+                  "parameters": result.parameters, "data": str(args.data),
+                  "n_uavs": swarm.n_uavs}
         # both files go to temporary names and are renamed only when both are written
         with (atomic_path(folder / AFTER_AVOIDANCE) as tmp_npz,
               atomic_path(folder / BATCHES) as tmp_json):
@@ -185,29 +212,44 @@ def _print_text(s: dict) -> None:
           f"padding {p['padding']}, direction {p['direction']}")
     print(f"  detection     {d['n_pairs']} pairs, {d['n_uavs']} UAVs, {d['n_events']} events "
           f"at the samples (authors' list count {d['list_count']})")
+    dl = s["detection_linear"]
+    print(f"                {dl['n_pairs']} pairs, {dl['n_uavs']} UAVs in continuous time "
+          f"(straight flight between samples)")
     state = "converged" if a["converged"] else (
         "did NOT converge (stopped at the budget of " + f"{a['budget']} manipulations)")
     print(f"  avoidance     {state}; {a['n_manipulations']} manipulations on "
           f"{a['n_uavs_manipulated']} UAVs (max {a['max_manipulations_per_uav']} on one)")
     print(f"                {a['n_unremovable_pairs']} pairs collide at a fixed take-off/landing "
-          f"sample; {a['n_remaining_pairs']} pairs still collide; batching list "
+          f"sample; {a['n_remaining_pairs']} pairs still collide at the samples, "
+          f"{a['n_remaining_pairs_linear']} in continuous time; batching list "
           f"{a['n_listed_uavs']} UAVs")
+    where = _checked(b["time_model"])
     print(f"  batching      {b['n_batches']} batches, largest {b['largest_batch']} "
-          f"(sizes {b['sizes']})")
+          f"(sizes {b['sizes']}); no conflict inside a batch {where}")
+    if b["n_extra_listed"]:
+        print(f"                {b['n_extra_listed']} UAVs off the list batched too: they "
+              f"conflict {where}")
     print(f"  baseline      {base['n_batches']} batches, largest {base['largest_batch']} "
           f"(sizes {base['sizes']})")
     pi = s["path_increase_m"]
     print(f"  path length   +{pi['mean']:.2f} m mean, +{pi['max']:.2f} m max per UAV")
     if v is not None:
         if v["safe"]:
-            print(f"  schedule      safe at the samples with {v['delay_s']:g} s between batches "
-                  f"(ground: {v['ground']}); take-off makespan {v['takeoff_makespan_s']:g} s")
+            print(f"  schedule      collision-free {_checked(v['time_model'])} with "
+                  f"{v['delay_s']:g} s between batches (ground: {v['ground']}); take-off "
+                  f"makespan {v['takeoff_makespan_s']:g} s")
         else:
             print(f"  schedule      no safe delay found (ground: {v['ground']}); fewest "
                   f"collisions {v['n_pairs']} pairs at {v['checked_delay_s']:g} s; "
                   f"{v['n_pad_conflicts']} pairs of pads closer than the threshold")
     for path in s.get("written_files", []):
         print(f"  wrote         {path}")
+
+
+def _checked(time_model: str) -> str:
+    """What a check covered, in words."""
+    return ("in continuous time (straight flight between samples)" if time_model == "linear"
+            else "at the samples")
 
 
 def _parse_values(text: str) -> list:
@@ -245,7 +287,8 @@ def _sweep(args: argparse.Namespace) -> int:
                                 padding=args.padding, direction=args.direction,
                                 alignment=args.alignment, threshold=args.threshold,
                                 ground=args.ground, verify=args.verify,
-                                progress=show_progress(args))
+                                progress=show_progress(args), time_model=args.time_model,
+                                airborne_only=args.airborne_only)
     if out is not None:
         with atomic_path(out) as tmp:
             table.to_csv(tmp, float_format="%.6g")

@@ -4,6 +4,14 @@ Paper sections 3.3 and 4.2 (Tables 8 and 9); SPEC section 3. Beyond the
 paper, each run also checks its take-off schedule (:mod:`.schedule`) and
 compares the greedy batching with DSatur and the clique bound.
 
+Two time models (:mod:`.detection`): avoidance always follows the paper's
+rule at the samples (section 3.3.2); the batching, the baseline and the
+schedule use ``time_model`` -- by default ``'linear'``, so that "no conflict
+inside a batch" and "the schedule is safe" hold in continuous time, for
+straight flight between samples. ``time_model='samples'`` is the paper's
+reading. Every run reports the detection of its input paths, and the
+conflicts left after avoidance, in both models.
+
 Every function here takes its trajectories as a TrajectorySet, a path or an
 array (:func:`uavstudy.data.as_trajectories`). Delays and makespans need the
 sample times: a bare array without ``times=`` is taken as sampled 1 s apart,
@@ -25,7 +33,7 @@ from .avoidance import (DEFAULT_BUDGET, MODES, AvoidanceResult, _manoeuvre, _pat
                         avoid_collisions, avoidance_memory, path_lengths)
 from .batching import (Batches, baseline_batches, clique_bound, conflict_graph, dsatur_batches,
                        icdab_batches)
-from .detection import CollisionReport, detect_collisions, distance_threshold
+from .detection import TIME_MODELS, CollisionReport, detect_collisions, distance_threshold
 from .schedule import GROUND_RULES, ScheduleResult, smallest_safe_delay
 from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
                          strategy_record)
@@ -46,10 +54,10 @@ __all__ = [
 
 #: Columns of :func:`sweep_safe_distance` (the schedule's three only with ``verify``).
 SWEEP_COLUMNS = (
-    "n_remaining_pairs", "n_remaining_uavs", "n_remaining_events", "n_listed_uavs", "n_batches",
-    "largest_batch", "n_manipulations", "n_new_pairs", "n_cascade_manipulations",
-    "path_increase_mean_m", "path_increase_max_m", "delay_s", "takeoff_makespan_s",
-    "mission_makespan_s",
+    "n_remaining_pairs", "n_remaining_uavs", "n_remaining_events", "n_remaining_pairs_linear",
+    "n_remaining_uavs_linear", "n_listed_uavs", "n_extra_listed", "n_batches", "largest_batch",
+    "n_manipulations", "n_new_pairs", "n_cascade_manipulations", "path_increase_mean_m",
+    "path_increase_max_m", "delay_s", "takeoff_makespan_s", "mission_makespan_s",
 )
 _SCHEDULE_COLUMNS = ("delay_s", "takeoff_makespan_s", "mission_makespan_s")
 
@@ -60,10 +68,11 @@ def _batching_record(b: Batches) -> dict:
 
 
 def _detection_record(d: CollisionReport) -> dict:
+    closest = float(d.closest_distances.min()) if d.n_pairs else None
     return {"n_pairs": d.n_pairs, "n_uavs": d.n_uavs, "n_events": d.n_events,
             "list_count": d.list_count, "threshold_m": float(d.threshold),
             "collision_radius_m": float(d.collision_radius),
-            "time_model": getattr(d, "time_model", "samples"),
+            "time_model": getattr(d, "time_model", "samples"), "closest_m": closest,
             "pairs": d.pairs.tolist(), "uavs": d.uavs.tolist()}
 
 
@@ -85,21 +94,32 @@ class ICDABResult(SummaryDisplay):
     trajectories : TrajectorySet
         The input paths.
     detection : CollisionReport
-        Collisions of the input paths (all UAVs take off together).
+        Collisions of the input paths at the samples (all UAVs take off
+        together): the paper's count, and what avoidance works on.
+    detection_linear : CollisionReport
+        The same in continuous time, for straight flight between samples.
     avoidance : AvoidanceResult
+        Avoidance at the samples (the paper's rule); its ``remaining`` are
+        the collisions left at the samples.
+    remaining_linear : CollisionReport
+        Conflicts left after avoidance, over all UAVs, in continuous time.
     batches : Batches
-        ICDAB batching after avoidance, in launch order.
+        ICDAB batching after avoidance, in launch order, in ``time_model``.
     baseline : Batches
-        The standard baseline: every UAV involved in a collision, batched
-        without avoidance.
+        The standard baseline: every UAV involved in a collision (in
+        ``time_model``), batched without avoidance.
     schedule : ScheduleResult or None
-        The smallest safe delay between the ICDAB batches and its check.
+        The smallest safe delay between the ICDAB batches and its check, in
+        ``time_model``.
     batching_list : list of int
         The list batched: the avoidance's batching list, plus -- where
-        avoidance did not converge -- every UAV still in a collision.
+        avoidance did not converge -- every UAV still in a collision (in
+        ``time_model``). In ``'linear'``, :attr:`Batches.extra_listed` of
+        :attr:`batches` adds the UAVs off the list that still conflict in
+        continuous time.
     parameters : dict
         Every setting of the run, with the padding's and direction's names
-        and configs.
+        and configs, the ``time_model`` and ``airborne_only``.
     """
 
     trajectories: TrajectorySet
@@ -110,6 +130,54 @@ class ICDABResult(SummaryDisplay):
     schedule: ScheduleResult | None
     batching_list: list
     parameters: dict = field(default_factory=dict)
+    detection_linear: CollisionReport | None = None
+    remaining_linear: CollisionReport | None = None
+
+    @property
+    def time_model(self) -> str:
+        """The time model of the batching, the baseline and the schedule."""
+        return self.parameters.get("time_model", "samples")
+
+    def detection_in(self, time_model: str) -> CollisionReport:
+        """Detection of the input paths in ``time_model``."""
+        return self.detection if choice(time_model, "time_model", TIME_MODELS) == "samples" \
+            else self.detection_linear
+
+    def remaining_in(self, time_model: str) -> CollisionReport:
+        """Conflicts left after avoidance, over all UAVs, in ``time_model``."""
+        return self.avoidance.remaining if choice(time_model, "time_model", TIME_MODELS) == \
+            "samples" else self.remaining_linear
+
+    def batches_in(self, time_model: str, method: str = "greedy") -> Batches:
+        """ICDAB batching of this run's list in ``time_model`` (the run's own when it matches).
+
+        ``method='dsatur'`` colours the listed UAVs with DSatur instead.
+        """
+        time_model = choice(time_model, "time_model", TIME_MODELS)
+        if time_model == self.time_model and method == "greedy":
+            return self.batches
+        listed = self.listed_in(time_model)
+        return icdab_batches(self.avoidance.positions, listed,
+                             self.parameters["collision_radius"],
+                             threshold=self.parameters["threshold"], time_model=time_model,
+                             method=method, airborne_only=self.parameters["airborne_only"])
+
+    def listed_in(self, time_model: str) -> list:
+        """The list that ICDAB batching takes in ``time_model`` (see :attr:`batching_list`)."""
+        listed = list(self.avoidance.batching_list)
+        if not self.avoidance.converged:
+            on = set(listed)
+            listed += [int(u) for u in self.remaining_in(time_model).uavs if int(u) not in on]
+        return listed
+
+    def baseline_in(self, time_model: str) -> Batches:
+        """The standard baseline in ``time_model`` (the run's own when it matches)."""
+        time_model = choice(time_model, "time_model", TIME_MODELS)
+        if time_model == self.time_model:
+            return self.baseline
+        return baseline_batches(self.trajectories.positions, self.parameters["collision_radius"],
+                                threshold=self.parameters["threshold"],
+                                report=self.detection_in(time_model), time_model=time_model)
 
     def after_avoidance(self) -> TrajectorySet:
         """The paths after avoidance, as a TrajectorySet with the run's parameters."""
@@ -125,14 +193,19 @@ class ICDABResult(SummaryDisplay):
 
         Keys: the parameters (``collision_radius``, ``safe_distance``,
         ``threshold``, ``mode``, ``limit``, ``k``, ``padding``, ``direction``,
-        ``alignment``, ``ground``), then ``n_uavs``, the detection (``n_pairs``,
-        ``n_colliding_uavs``, ``n_events``, ``list_count``), the avoidance
+        ``alignment``, ``ground``, ``time_model``, ``airborne_only``), then
+        ``n_uavs``, the detection at the samples (``n_pairs``,
+        ``n_colliding_uavs``, ``n_events``, ``list_count``) and in continuous
+        time (``n_pairs_linear``, ``n_colliding_uavs_linear``), the avoidance
         (``converged``, ``n_manipulations``, ``n_uavs_manipulated``,
-        ``n_remaining_pairs``, ``n_remaining_uavs``, ``n_remaining_events``,
-        ``n_new_pairs``: pairs after avoidance that did not collide before,
-        ``n_cascade_manipulations``), the batching (``n_listed_uavs``,
-        ``n_batches``, ``largest_batch``, ``baseline_n_batches``,
-        ``baseline_largest_batch``), the schedule (``safe``, ``delay_s``,
+        ``n_remaining_pairs``, ``n_remaining_uavs``, ``n_remaining_events``
+        at the samples, ``n_remaining_pairs_linear``,
+        ``n_remaining_uavs_linear`` in continuous time, ``n_new_pairs``:
+        pairs after avoidance that did not collide before, at the samples,
+        ``n_cascade_manipulations``), the batching in ``time_model``
+        (``n_listed_uavs``, ``n_extra_listed``, ``n_batches``,
+        ``largest_batch``, ``baseline_n_batches``, ``baseline_largest_batch``),
+        the schedule in ``time_model`` (``safe``, ``delay_s``,
         ``takeoff_makespan_s``, ``mission_makespan_s``; NaN without
         verification or without a safe delay) and ``path_increase_mean_m``,
         ``path_increase_max_m``.
@@ -147,19 +220,24 @@ class ICDABResult(SummaryDisplay):
         if sch is not None and sch.delta is not None:
             delta, makespan = float(sch.delta), float(sch.takeoff_makespan or 0.0)
             mission = float(sch.mission_makespan or 0.0)
+        lin, rem_lin = self.detection_linear, self.remaining_linear
         return {
             **{key: p[key] for key in ("collision_radius", "safe_distance", "threshold", "mode",
                                        "limit", "k", "padding", "direction", "alignment",
-                                       "ground")},
+                                       "ground", "time_model", "airborne_only")},
             "n_uavs": self.trajectories.n_uavs,
             "n_pairs": det.n_pairs, "n_colliding_uavs": det.n_uavs, "n_events": det.n_events,
             "list_count": det.list_count,
+            "n_pairs_linear": lin.n_pairs, "n_colliding_uavs_linear": lin.n_uavs,
             "converged": bool(av.converged), "n_manipulations": av.total_manipulations,
             "n_uavs_manipulated": int(np.count_nonzero(av.manipulations)),
             "n_remaining_pairs": av.remaining.n_pairs, "n_remaining_uavs": av.remaining.n_uavs,
-            "n_remaining_events": av.remaining.n_events, "n_new_pairs": len(after - before),
+            "n_remaining_events": av.remaining.n_events,
+            "n_remaining_pairs_linear": rem_lin.n_pairs,
+            "n_remaining_uavs_linear": rem_lin.n_uavs, "n_new_pairs": len(after - before),
             "n_cascade_manipulations": cascade_manipulations(self),
-            "n_listed_uavs": len(self.batching_list), "n_batches": self.batches.n_batches,
+            "n_listed_uavs": len(self.batching_list),
+            "n_extra_listed": len(self.batches.extra_listed), "n_batches": self.batches.n_batches,
             "largest_batch": self.batches.largest, "baseline_n_batches": self.baseline.n_batches,
             "baseline_largest_batch": self.baseline.largest,
             "safe": bool(sch.safe) if sch is not None else None,
@@ -176,6 +254,8 @@ class ICDABResult(SummaryDisplay):
     def _display_items(self) -> list:
         av, sch = self.avoidance, self.schedule
         items = [("n_uavs", self.trajectories.n_uavs), ("n_pairs", self.detection.n_pairs),
+                 ("n_pairs_linear", self.detection_linear.n_pairs),
+                 ("time_model", self.time_model),
                  ("padding", self.parameters.get("padding")),
                  ("direction", self.parameters.get("direction")),
                  ("n_manipulations", av.total_manipulations),
@@ -191,21 +271,30 @@ class ICDABResult(SummaryDisplay):
         inc = self.path_increase()
         moved = self.avoidance.manipulations > 0
         batching = _batching_record(self.batches)
+        batching["time_model"] = self.batches.time_model
         batching["batched_uavs"] = [int(u) for u in self.batching_list]
         batching["n_batched_uavs"] = len(self.batching_list)
+        batching["extra_listed"] = [int(u) for u in self.batches.extra_listed]
+        batching["n_extra_listed"] = len(self.batches.extra_listed)
+        baseline = _batching_record(self.baseline)
+        baseline["time_model"] = self.baseline.time_model
+        avoidance = self.avoidance.summary()
+        avoidance["n_remaining_pairs_linear"] = self.remaining_linear.n_pairs
+        avoidance["n_remaining_uavs_linear"] = self.remaining_linear.n_uavs
         return {
             "parameters": self.parameters,
             "n_uavs": self.trajectories.n_uavs,
             "n_samples": self.trajectories.n_samples,
             "detection": _detection_record(self.detection),
-            "avoidance": self.avoidance.summary(),
+            "detection_linear": _detection_record(self.detection_linear),
+            "avoidance": avoidance,
             "path_increase_m": {
                 "mean": float(inc.mean()),
                 "max": float(inc.max()),
                 "mean_manipulated": float(inc[moved].mean()) if moved.any() else 0.0,
             },
             "batching": batching,
-            "baseline_batching": _batching_record(self.baseline),
+            "baseline_batching": baseline,
             "verification": None if self.schedule is None else _schedule_record(self.schedule),
         }
 
@@ -229,12 +318,15 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
               padding: str | Padding = "triangle", direction: str | Direction = "z",
               alignment: str = "centred", threshold: float | None = None,
               ground: str = "absent", budget: int = DEFAULT_BUDGET, verify: bool = True,
-              max_delay: float | None = None, times: Any = None) -> ICDABResult:
+              max_delay: float | None = None, time_model: str = "linear",
+              airborne_only: bool = False, times: Any = None) -> ICDABResult:
     """Run the whole ICDAB: detect, avoid, batch, verify.
 
     Paper section 3.3 (and the Table 8 comparison with the standard
     baseline). Every parameter is checked first, so bad input fails before any
-    work is done. Collisions are checked at the samples (the paper's rule).
+    work is done. Avoidance checks collisions at the samples (the paper's
+    rule, section 3.3.2); the batching, the baseline and the schedule use
+    ``time_model``.
 
     Parameters
     ----------
@@ -249,8 +341,9 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
     k : int
         Half-width of the padding window (>= 1; authors 5).
     padding : str or Padding
-        ``'triangle'`` (the paper's padding array, the default), another
-        registered name, or an instance (:mod:`uavstudy.icdab.strategies`).
+        ``'triangle'`` (the paper's padding array, the default), ``'smooth'``
+        (the flyable lift of :mod:`.smooth`), another registered name, or an
+        instance (:mod:`uavstudy.icdab.strategies`).
     direction : str or Direction
         ``'z'`` (the paper), ``'away'``, another registered name, or an instance.
     alignment : {'centred', 'as_coded'}
@@ -264,6 +357,15 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
         Search and check the take-off schedule.
     max_delay : float, optional
         Largest inter-batch delay searched, seconds.
+    time_model : {'linear', 'samples'}
+        Of the batching, the baseline and the schedule: ``'linear'`` (the
+        default) makes "no conflict inside a batch" and "the schedule is
+        safe" hold in continuous time, for straight flight between samples;
+        ``'samples'`` is the paper's reading, at the samples only.
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out of every
+        check (:func:`.detection.airborne_mask`): a labelled sensitivity case,
+        beyond the paper (needs ``ground='absent'``).
     times : array_like, shape (n_samples,), optional
         Sample times of a bare array, seconds. Without them a bare array is
         taken as sampled 1 s apart (with an AssumptionWarning).
@@ -276,8 +378,8 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
     --------
     >>> from uavstudy.data import generate_swarm
     >>> r = run_icdab(generate_swarm(40, seed=3), verify=False)
-    >>> sum(r.batches.sizes), r.parameters["padding"]
-    (40, 'triangle')
+    >>> sum(r.batches.sizes), r.parameters["padding"], r.batches.time_model
+    (40, 'triangle', 'linear')
     """
     radius = positive(collision_radius, "collision_radius")
     safe = positive(safe_distance, "safe_distance")
@@ -288,6 +390,11 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
     pad, way = _strategies(padding, direction)
     alignment = choice(alignment, "alignment", ALIGNMENTS)
     ground = choice(ground, "ground", GROUND_RULES)
+    time_model = choice(time_model, "time_model", TIME_MODELS)
+    air = bool(airborne_only)
+    if air and ground == "present":
+        raise InputError("airborne_only leaves the pads out of the checks; it needs "
+                         "ground='absent' (a UAV waiting on its pad is not airborne)")
     thr = distance_threshold(radius, threshold)
     swarm = as_trajectories(data, times=times)
     from .._memory import require_memory
@@ -295,31 +402,43 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
     require_memory(icdab_memory(swarm.n_uavs, swarm.n_samples),
                    f"ICDAB on {swarm.n_uavs} UAVs x {swarm.n_samples} samples")
 
-    detection = detect_collisions(swarm.positions, radius, threshold=thr)
+    detection = detect_collisions(swarm.positions, radius, threshold=thr, airborne_only=air)
+    detection_linear = detect_collisions(swarm.positions, radius, threshold=thr,
+                                         time_model="linear", airborne_only=air)
     avoidance = avoid_collisions(swarm, radius, safe, mode=mode, limit=limit, k=k,
                                  padding=padding, direction=direction, alignment=alignment,
-                                 threshold=thr, budget=budget)
+                                 threshold=thr, budget=budget, airborne_only=air)
+    remaining_linear = detect_collisions(avoidance.positions, radius, threshold=thr,
+                                         time_model="linear", airborne_only=air)
+    remaining = avoidance.remaining if time_model == "samples" else remaining_linear
     listed = list(avoidance.batching_list)
     if not avoidance.converged:
         # UAVs still colliding off the list are batched too, so every batch is safe
         on = set(listed)
-        listed += [int(u) for u in avoidance.remaining.uavs if int(u) not in on]
-    batches = icdab_batches(avoidance.positions, listed, radius, threshold=thr)
-    baseline = baseline_batches(swarm.positions, radius, threshold=thr, report=detection)
+        listed += [int(u) for u in remaining.uavs if int(u) not in on]
+    batches = icdab_batches(avoidance.positions, listed, radius, threshold=thr,
+                            time_model=time_model, airborne_only=air)
+    report = detection if time_model == "samples" else detection_linear
+    baseline = baseline_batches(swarm.positions, radius, threshold=thr, report=report,
+                                time_model=time_model)
     schedule = None
     if verify:
         schedule = smallest_safe_delay(avoidance.positions, batches, swarm.times, radius,
-                                       threshold=thr, ground=ground, max_delay=max_delay)
-    pad_name, pad_config = strategy_record(pad, padding)
-    way_name, way_config = strategy_record(way, direction)
+                                       threshold=thr, ground=ground, max_delay=max_delay,
+                                       time_model=time_model, airborne_only=air)
     params = {"collision_radius": radius, "safe_distance": safe, "threshold": thr,
               "limit": limit if mode == "modified" else None, "mode": mode, "k": k,
-              "padding": pad_name, "padding_config": pad_config, "direction": way_name,
-              "direction_config": way_config, "alignment": alignment, "ground": ground,
-              "budget": budget if mode == "standard" else None}
+              "padding": avoidance.parameters["padding"],
+              "padding_config": avoidance.parameters["padding_config"],
+              "direction": avoidance.parameters["direction"],
+              "direction_config": avoidance.parameters["direction_config"],
+              "alignment": alignment, "ground": ground,
+              "budget": budget if mode == "standard" else None, "time_model": time_model,
+              "airborne_only": air}
     return ICDABResult(trajectories=swarm, detection=detection, avoidance=avoidance,
                        batches=batches, baseline=baseline, schedule=schedule,
-                       batching_list=listed, parameters=params)
+                       batching_list=listed, parameters=params,
+                       detection_linear=detection_linear, remaining_linear=remaining_linear)
 
 
 def batching_bounds(result: ICDABResult) -> dict:
@@ -361,14 +480,21 @@ def cascade_manipulations(result: ICDABResult) -> int:
 def cascade_example(data: Trajectories, collision_radius: float = 0.5, small: float = 0.5,
                     large: float = 2.9, *, k: int = 5, padding: str | Padding = "triangle",
                     direction: str | Direction = "z", alignment: str = "centred",
-                    threshold: float | None = None, times: Any = None) -> dict | None:
-    """One manoeuvre that clears UAV2 but runs into UAV3 with a large safe distance only.
+                    threshold: float | None = None, time_model: str = "samples",
+                    times: Any = None) -> dict | None:
+    """One lift that clears UAV2 and, with a large safe distance only, runs into UAV3.
 
-    The paper's figure A/B. On the unchanged paths, for each colliding pair
-    (UAV1, UAV2) in order, UAV1 is moved once at their first colliding sample
-    with the ``small`` and with the ``large`` safe distance. The first pair for
-    which the large manoeuvre brings UAV1 into a UAV it did not collide with
-    before (UAV3), while the small one does not, is returned.
+    The paper's figure A/B and its sentence: a lift of UAV1 clears UAV2; a
+    larger lift (a larger safe distance) clears it too but brings UAV1 into
+    UAV3, which was not on a collision course with it. On the unchanged
+    paths, for each colliding pair (UAV1, UAV2) in order, UAV1 is moved once
+    at their first colliding sample with the ``small`` and with the ``large``
+    safe distance. The first pair is returned for which
+
+    * after either lift UAV1 and UAV2 no longer collide anywhere (at every
+      sample, or in continuous time with ``time_model='linear'``), and
+    * the large lift brings UAV1 into a UAV it did not collide with before
+      (UAV3), while the small one does not.
 
     Parameters
     ----------
@@ -379,12 +505,17 @@ def cascade_example(data: Trajectories, collision_radius: float = 0.5, small: fl
         The two safe distances, metres (> 0).
     k, padding, direction, alignment, threshold, times
         As :func:`avoid_collisions`.
+    time_model : {'samples', 'linear'}
+        Where "collide" is checked: at the samples (the paper's avoidance
+        rule) or in continuous time, for straight flight between samples.
 
     Returns
     -------
     dict or None
-        ``uav1, uav2, uav3, sample`` and the paths after each single manoeuvre
-        (``small_positions``, ``large_positions``); None when no pair shows it.
+        ``uav1, uav2, uav3, sample``, the paths after each single lift
+        (``small_positions``, ``large_positions``) and the closest approaches
+        after them (``small_uav2_m``, ``large_uav2_m``, ``large_uav3_m``,
+        metres); None when no pair shows it.
     """
     radius = positive(collision_radius, "collision_radius")
     heights = {"small": 2.0 * radius + positive(small, "small"),
@@ -392,32 +523,51 @@ def cascade_example(data: Trajectories, collision_radius: float = 0.5, small: fl
     k = positive_int(k, "k")
     pad, way = _strategies(padding, direction)
     alignment = choice(alignment, "alignment", ALIGNMENTS)
+    time_model = choice(time_model, "time_model", TIME_MODELS)
     thr = distance_threshold(radius, threshold)
     pos, clock = _paths(data, times, pad.needs_times)
-    report = detect_collisions(pos, radius, threshold=thr)
+    pad = pad.prepare(pos, clock, limit=1, vertical=way.vertical)
+    report = detect_collisions(pos, radius, threshold=thr, time_model=time_model)
     adj = report.adjacency()
     last = pos.shape[1] - 1
-
-    def partners(p: np.ndarray, u: int) -> set:
-        d = p - p[u]
-        hit = (d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2]) < thr * thr
-        hit[u] = False
-        return set(np.flatnonzero(hit.any(axis=1)).tolist())
 
     for (u1, u2), w in zip(report.pairs.tolist(), report.first_samples().tolist()):
         if not k < w < last - k:
             continue
-        after = {}
+        after, near = {}, {}
         for name, height in heights.items():
             p = np.array(pos, copy=True)
             _manoeuvre(p, u1, u2, w, pad, way, height, k, clock, alignment)
-            after[name] = p
-        new_small = partners(after["small"], u1) - adj[u1]
-        new_large = partners(after["large"], u1) - adj[u1]
+            after[name], near[name] = p, _closest_to(p, u1, time_model)
+        if near["small"][u2] < thr or near["large"][u2] < thr:
+            continue  # one lift does not clear UAV2
+        new_small = {v for v in np.flatnonzero(near["small"] < thr).tolist() if v not in adj[u1]}
+        new_large = {v for v in np.flatnonzero(near["large"] < thr).tolist() if v not in adj[u1]}
         if new_large and not new_small:
-            return {"uav1": u1, "uav2": u2, "uav3": min(new_large), "sample": w,
-                    "small_positions": after["small"], "large_positions": after["large"]}
+            u3 = min(new_large)
+            return {"uav1": u1, "uav2": u2, "uav3": u3, "sample": w,
+                    "small_positions": after["small"], "large_positions": after["large"],
+                    "small_uav2_m": float(near["small"][u2]),
+                    "large_uav2_m": float(near["large"][u2]),
+                    "large_uav3_m": float(near["large"][u3])}
     return None
+
+
+def _closest_to(pos: np.ndarray, u: int, time_model: str) -> np.ndarray:
+    """Every UAV's closest approach to UAV ``u`` (``inf`` for ``u`` itself), metres."""
+    from .continuous import _closest
+
+    d = pos - pos[u]
+    if time_model == "samples":
+        sq = (d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2]).min(axis=1)
+    else:
+        n, s, _ = pos.shape
+        d0, d1 = d[:, :-1], d[:, 1:]
+        sq, _ = _closest(*(x[..., c].reshape(-1) for x in (d0, d1) for c in range(3)))
+        sq = sq.reshape(n, s - 1).min(axis=1)
+    out = np.sqrt(sq)
+    out[u] = np.inf
+    return out
 
 
 def sweep_safe_distance(data: Trajectories, values: Iterable[float],
@@ -425,6 +575,7 @@ def sweep_safe_distance(data: Trajectories, values: Iterable[float],
                         padding: str | Padding = "triangle", direction: str | Direction = "z",
                         alignment: str = "centred", threshold: float | None = None,
                         ground: str = "absent", verify: bool = True, progress: bool = False,
+                        time_model: str = "linear", airborne_only: bool = False,
                         times: Any = None) -> "pd.DataFrame":
     """ICDAB (modified mode) at every safe distance in ``values`` (the paper's Table 9).
 
@@ -433,8 +584,11 @@ def sweep_safe_distance(data: Trajectories, values: Iterable[float],
     data : TrajectorySet, path or array
     values : sequence of float
         Safe distances, metres (each > 0).
-    collision_radius, limit, k, padding, direction, alignment, threshold, ground, verify, times
+    collision_radius, limit, k, padding, direction, alignment, threshold, ground, verify
         As :func:`run_icdab`.
+    time_model, airborne_only, times
+        As :func:`run_icdab`: the batching and the schedule in ``time_model``;
+        the pairs left after avoidance are counted in both models.
     progress : bool
         Show a tqdm progress bar on standard error.
 
@@ -443,10 +597,11 @@ def sweep_safe_distance(data: Trajectories, values: Iterable[float],
     pandas.DataFrame
         Indexed by ``safe_distance_m``, one row per value, the columns of
         :data:`SWEEP_COLUMNS` (the values of :meth:`ICDABResult.record`):
-        pairs, UAVs and events left after avoidance, listed UAVs, batches,
-        largest batch, manipulations, pairs created by avoidance, cascade
-        manipulations, path-length increase, and (with ``verify``) the
-        smallest safe delay and the makespans, seconds.
+        pairs, UAVs and events left after avoidance at the samples, pairs and
+        UAVs left in continuous time, listed UAVs, UAVs added to the list in
+        continuous time, batches, largest batch, manipulations, pairs created
+        by avoidance, cascade manipulations, path-length increase, and (with
+        ``verify``) the smallest safe delay and the makespans, seconds.
     """
     import pandas as pd
 
@@ -460,7 +615,9 @@ def sweep_safe_distance(data: Trajectories, values: Iterable[float],
                       padding=padding, direction=direction,
                       alignment=choice(alignment, "alignment", ALIGNMENTS),
                       threshold=distance_threshold(collision_radius, threshold),
-                      ground=choice(ground, "ground", GROUND_RULES), verify=bool(verify))
+                      ground=choice(ground, "ground", GROUND_RULES), verify=bool(verify),
+                      time_model=choice(time_model, "time_model", TIME_MODELS),
+                      airborne_only=bool(airborne_only))
     swarm = as_trajectories(data, times=times)
     iterator: Iterable[float] = vals
     if progress:
