@@ -196,3 +196,40 @@ def test_batching_accepts_a_path_and_refuses_other_objects(tmp_path):
         icdab_batches(r, r.batching_list, 0.5)  # an AvoidanceResult is not a set of paths
     with pytest.raises(InputError, match="time_model"):
         icdab_batches(s, [], 0.5, time_model="cubic")
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_dsatur_chooses_as_networkx_does(seed):
+    import networkx as nx
+
+    from uavstudy.icdab.batching import _dsatur
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 70))
+    g = nx.gnp_random_graph(n, 0.3 * rng.random(), seed=seed)
+    h = nx.Graph()
+    h.add_nodes_from(rng.permutation(n).tolist())  # ties follow the node order
+    h.add_edges_from(g.edges)
+    assert _dsatur(list(h.nodes), {u: list(h[u]) for u in h.nodes}) == \
+        nx.coloring.greedy_color(h, strategy="DSATUR")
+    groups = dsatur_batches(h)
+    assert sorted(u for b in groups for u in b) == list(range(n))
+    for b in groups:  # a proper colouring
+        assert not any(h.has_edge(u, v) for u in b for v in b if u < v)
+
+
+def test_icdab_batches_from_a_full_report_equal_those_from_subsets():
+    swarm = generate_swarm(80, seed=4, start_range=(10, 18), destination_range=(40, 48))
+    av = avoid_collisions(swarm, 0.5, 0.5)
+    for model in ("samples", "linear"):
+        full = detect_collisions(av.positions, 0.5, time_model=model)
+        for method in ("greedy", "dsatur"):
+            a = icdab_batches(av.positions, av.batching_list, 0.5, time_model=model,
+                              method=method)
+            b = icdab_batches(av.positions, av.batching_list, 0.5, time_model=model,
+                              method=method, report=full)
+            assert [x.tolist() for x in a.batches] == [x.tolist() for x in b.batches]
+            assert a.extra_listed == b.extra_listed
+    with pytest.raises(InputError, match="time_model"):
+        icdab_batches(av.positions, av.batching_list, 0.5, time_model="linear",
+                      report=detect_collisions(av.positions, 0.5))

@@ -146,24 +146,28 @@ def test_icdab_keys_are_read_from_run_icdab(monkeypatch):
     keys = get_task("icdab").defaults()
     sig = inspect.signature(pipeline.run_icdab).parameters
     assert list(keys)[:2] == ["n_uavs", "generator"]
-    assert {k: keys[k] for k in list(sig)[1:]} == {k: p.default for k, p in list(sig.items())[1:]}
+    # every keyword but the clock (a generated swarm has its own) and private ones
+    public = [k for k in list(sig)[1:] if k != "times" and not k.startswith("_")]
+    assert "times" not in keys and not any(k.startswith("_") for k in keys)
+    assert {k: keys[k] for k in public} == {k: sig[k].default for k in public}
+    assert set(keys) == {"n_uavs", "generator", *public}
 
     real = pipeline.run_icdab
     seen = []
 
-    def run_icdab(data, *args, time_model: str = "samples", padding: str = "linear", **kwargs):
-        seen.append((time_model, padding))
+    def run_icdab(data, *args, new_knob: str = "off", other_knob: str = "low", **kwargs):
+        seen.append((new_knob, other_knob))
         return real(data, *args, **kwargs)
 
     added = [inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d)
-             for n, d in (("time_model", "samples"), ("padding", "linear"))]
+             for n, d in (("new_knob", "off"), ("other_knob", "low"))]
     run_icdab.__signature__ = inspect.signature(real).replace(
         parameters=[*sig.values(), *added])
     # a parameter added to run_icdab later is a grid key with no change to the runner
     monkeypatch.setattr(pipeline, "run_icdab", run_icdab)
-    r = run_grid("icdab", {**FAST_ICDAB, "time_model": ["linear"]}, seeds=[4], workers=1)
-    assert seen == [("linear", "linear")] * 2  # the validation probe, then the cell
-    assert r.table.loc[0, "time_model"] == "linear" and r.table.loc[0, "padding"] == "linear"
+    r = run_grid("icdab", {**FAST_ICDAB, "new_knob": ["on"]}, seeds=[4], workers=1)
+    assert seen == [("on", "low")] * 2  # the validation probe, then the cell
+    assert r.table.loc[0, "new_knob"] == "on" and r.table.loc[0, "other_knob"] == "low"
 
 
 def test_icdab_record_is_run_icdab_on_the_seeded_swarm():
@@ -299,7 +303,7 @@ def test_a_task_that_raises_is_recorded_and_the_others_go_on(tmp_path, registere
 
 
 @pytest.mark.parametrize("task, grid, seeds, match", [
-    ("nope", None, "0:2", r"unknown task 'nope'; valid: icdab, train"),
+    ("nope", None, "0:2", r"unknown task 'nope'; valid: icdab, train, icdab_seeds"),
     ("icdab", {"safe_radius": [1]}, "0:2", r"unknown key 'safe_radius'.*valid: n_uavs, "
                                           r"generator, collision_radius, safe_distance"),
     ("icdab", {"safe_distance": ["wide"]}, "0:2", r"safe_distance must be a finite number"),

@@ -31,7 +31,8 @@ def register(sub) -> None:
                     "key) and train (one network of chapter 2 on the default 500-UAV dataset "
                     "or --grid data=PATH; the seed is the training seed). Exit status: 0 all "
                     "cells done, 1 some failed, 2 bad input or an unreachable scheduler.")
-    p.add_argument("task", metavar="TASK", help="icdab or train (--list-keys shows its keys)")
+    p.add_argument("task", metavar="TASK",
+                   help="icdab, train or icdab_seeds (--list-keys shows its keys)")
     p.add_argument("--seeds", type=seeds_arg, default=None, metavar="SEEDS",
                    help="seeds, a range START:STOP (STOP excluded) or a list 3,7; for icdab "
                         "the swarm's seed, for train the training seed")

@@ -65,6 +65,7 @@ __all__ = [
     "apply_padding",
     "avoid_collisions",
     "avoidance_memory",
+    "avoidance_sweep",
     "padding_array",
     "padding_window",
     "path_lengths",
@@ -301,7 +302,7 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
                      direction: str | Direction = "z", alignment: str = "centred",
                      threshold: float | None = None, budget: int = DEFAULT_BUDGET,
                      max_passes: int = 1000, times: Any = None,
-                     airborne_only: bool = False) -> AvoidanceResult:
+                     airborne_only: bool = False, _shared: dict | None = None) -> AvoidanceResult:
     """Run the paper's collision avoidance over a swarm.
 
     Paper section 3.3.2 (standard avoidance, and the modified one with a
@@ -380,10 +381,18 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
     air = bool(airborne_only)
     pad = pad.prepare(pos, clock, limit=cap, vertical=way.vertical)
 
-    before = detect_collisions(pos, radius, threshold=thr, airborne_only=air)
+    shared = _shared if _shared is not None else {}
+    before = shared.get("before")
+    if before is None:
+        before = detect_collisions(pos, radius, threshold=thr, airborne_only=air)
     fixed = pad.fixed_samples(s, height=height, k=k, times=clock, alignment=alignment)
     unremovable = _unremovable_pairs(before, fixed)
-    checker = _ZChecker(pos, thr, air) if way.vertical else _FullChecker(pos, thr, air)
+    if way.vertical:
+        checker = _ZChecker(pos, thr, air, like=shared.get("checker"))
+    else:
+        checker = _FullChecker(pos, thr, air)
+    if _shared is not None:
+        _shared.update(before=before, checker=checker if way.vertical else None)
 
     counts = np.zeros(n, dtype=np.int64)
     listed = np.zeros(n, dtype=bool)
@@ -446,6 +455,46 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
         remaining=remaining, parameters=params)
 
 
+def avoidance_sweep(data: Trajectories, safe_distances, collision_radius: float = 0.5,
+                    **kwargs: Any) -> dict:
+    """:func:`avoid_collisions` at every safe distance, sharing what the paths alone fix.
+
+    The detection before avoidance and the horizontally close pairs of the
+    altitude-only checker depend on the paths, not on the safe distance, so
+    they are computed once (the paper's Table 9).
+
+    Parameters
+    ----------
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
+    safe_distances : sequence of float
+        Metres (each > 0).
+    collision_radius : float
+    **kwargs
+        Every other keyword of :func:`avoid_collisions`.
+
+    Returns
+    -------
+    dict
+        ``{safe_distance: AvoidanceResult}``, in the order given.
+
+    Examples
+    --------
+    >>> p = np.zeros((2, 21, 3)); p[:, :, 2] = 10.0; p[1, :, 1] = 0.6
+    >>> p[:, 0, 2] = p[:, -1, 2] = 0.0
+    >>> runs = avoidance_sweep(p, [0.5, 1.0], limit=10, k=5)
+    >>> [r.parameters["safe_distance"] for r in runs.values()]
+    [0.5, 1.0]
+    """
+    values = [positive(v, "each safe distance") for v in np.atleast_1d(
+        np.asarray(list(safe_distances), dtype=object))]
+    if not values:
+        raise InputError("safe_distances must hold at least one safe distance")
+    positions, clock = _paths(data, kwargs.pop("times", None), False)
+    shared: dict = {}
+    return {v: avoid_collisions(positions, collision_radius, v, times=clock, _shared=shared,
+                                **kwargs) for v in values}
+
+
 def _unremovable_pairs(report: CollisionReport, fixed: np.ndarray) -> np.ndarray:
     """Pairs colliding at a sample that no padding changes (their collision is permanent)."""
     ev = report.events
@@ -492,8 +541,13 @@ class _ZChecker:
     ``dx*dx + dy*dy + dz*dz``, so the answer is the same as a full check.
     """
 
-    def __init__(self, pos: np.ndarray, thr: float, airborne_only: bool = False) -> None:
+    def __init__(self, pos: np.ndarray, thr: float, airborne_only: bool = False,
+                 like: "_ZChecker | None" = None) -> None:
         self.pos, self.thr2 = pos, thr * thr
+        if like is not None:  # the same horizontal paths: share what depends on them only
+            self.dxy, self.v, self.smp, self.lo, self.hi = (like.dxy, like.v, like.smp, like.lo,
+                                                            like.hi)
+            return
         n = pos.shape[0]
         flat = pos.copy()
         flat[:, :, 2] = 0.0

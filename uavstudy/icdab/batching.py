@@ -164,44 +164,55 @@ def greedy_batches(order, adjacency) -> list:
     return batches
 
 
-def _adjacency_within(positions: np.ndarray, uavs, thr: float, time_model: str,
-                      airborne_only: bool = False) -> list:
-    """Conflicts among ``uavs`` only (detection on that subset)."""
-    uavs = np.asarray(sorted(set(int(u) for u in uavs)), dtype=np.int64)
-    n = positions.shape[0]
-    adj = [set() for _ in range(n)]
+def _pairs_among(positions: np.ndarray, uavs: np.ndarray, thr: float, time_model: str,
+                 airborne_only: bool, report: CollisionReport | None) -> np.ndarray:
+    """Conflicting pairs among ``uavs`` (ascending), as global indices, sorted.
+
+    From the detection over all UAVs when it is given (a pair is a pair of two
+    UAVs, whoever else flies), else from detection on that subset.
+    """
     if uavs.size < 2:
-        return adj
+        return np.zeros((0, 2), dtype=np.int64)
+    if report is not None:
+        inside = np.zeros(positions.shape[0], dtype=bool)
+        inside[uavs] = True
+        pairs = report.pairs
+        return pairs[inside[pairs[:, 0]] & inside[pairs[:, 1]]]
     rep = detect_collisions(positions[uavs], 0.5 * thr, threshold=thr, time_model=time_model,
                             airborne_only=airborne_only)
-    for a, b in rep.pairs.tolist():
-        i, j = int(uavs[a]), int(uavs[b])
+    return uavs[rep.pairs]
+
+
+def _adjacency_within(positions: np.ndarray, uavs, thr: float, time_model: str,
+                      airborne_only: bool = False, report: CollisionReport | None = None) -> list:
+    """Conflicts among ``uavs`` only."""
+    uavs = np.asarray(sorted(set(int(u) for u in uavs)), dtype=np.int64)
+    adj = [set() for _ in range(positions.shape[0])]
+    for i, j in _pairs_among(positions, uavs, thr, time_model, airborne_only, report).tolist():
         adj[i].add(j)
         adj[j].add(i)
     return adj
 
 
 def _off_list_conflicts(positions: np.ndarray, off: np.ndarray, thr: float,
-                        time_model: str, airborne_only: bool = False) -> list:
+                        time_model: str, airborne_only: bool = False,
+                        report: CollisionReport | None = None) -> list:
     """UAVs off the list to batch so that the rest of them conflict with none of each other.
 
     For each conflicting pair among them, in order, the later-indexed UAV
     unless one of the two is taken already.
     """
-    if off.size < 2:
-        return []
-    rep = detect_collisions(positions[off], 0.5 * thr, threshold=thr, time_model=time_model,
-                            airborne_only=airborne_only)
     taken: set = set()
-    for a, b in rep.pairs.tolist():
+    for a, b in _pairs_among(positions, off, thr, time_model, airborne_only, report).tolist():
         if a not in taken and b not in taken:
             taken.add(b)
-    return [int(off[u]) for u in sorted(taken)]
+    return sorted(int(u) for u in taken)
 
 
 def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
                   threshold: float | None = None, *, time_model: str = "samples",
-                  method: str = "greedy", airborne_only: bool = False) -> Batches:
+                  method: str = "greedy", airborne_only: bool = False,
+                  report: CollisionReport | None = None) -> Batches:
     """ICDAB batching: the UAVs off the batching list fly first, as one batch.
 
     Paper section 3.3.3. The batching list's UAVs are then batched greedily,
@@ -233,6 +244,10 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     airborne_only : bool
         Leave every UAV's fixed take-off and landing samples out of the
         checks (:func:`.detection.airborne_mask`; the sensitivity case).
+    report : CollisionReport, optional
+        Detection already run over all UAVs of ``positions`` with the same
+        threshold, time model and ``airborne_only`` (saves running it again on
+        the subsets).
 
     Returns
     -------
@@ -243,6 +258,7 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     thr = distance_threshold(collision_radius, threshold)
     time_model = choice(time_model, "time_model", TIME_MODELS)
     method = choice(method, "method", BATCH_METHODS)
+    _check_report(report, n, thr, time_model)
     listed = [int(u) for u in batching_list]
     if any(u < 0 or u >= n for u in listed):
         raise InputError(f"batching_list must hold UAV indices in [0, {n - 1}]")
@@ -251,11 +267,11 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     extra = []
     if time_model == "linear":
         extra = _off_list_conflicts(pos, np.flatnonzero(~on_list), thr, time_model,
-                                    airborne_only)
+                                    airborne_only, report)
         on_list[extra] = True
         listed += extra
     free = np.flatnonzero(~on_list)
-    adjacency = _adjacency_within(pos, listed, thr, time_model, airborne_only)
+    adjacency = _adjacency_within(pos, listed, thr, time_model, airborne_only, report)
     if method == "greedy":
         groups = greedy_batches(listed, adjacency)
     else:
@@ -263,6 +279,18 @@ def icdab_batches(positions, batching_list, collision_radius: float = 0.5,
     batches = ([free] if free.size else []) + [np.array(g, dtype=np.int64) for g in groups]
     return Batches(tuple(batches), free_batch=bool(free.size), method=f"icdab {method}",
                    time_model=time_model, extra_listed=tuple(extra))
+
+
+def _check_report(report: CollisionReport | None, n: int, thr: float, time_model: str) -> None:
+    """A detection passed in must be over all ``n`` UAVs, at this threshold and time model."""
+    if report is None:
+        return
+    if not isinstance(report, CollisionReport):
+        raise InputError(f"report must be a CollisionReport, got {type(report).__name__}")
+    if report.n_total != n or report.time_model != time_model or report.threshold != thr:
+        raise InputError(f"report must be a detection over all {n} UAVs with threshold {thr:g} m "
+                         f"and time_model={time_model!r}; got {report.n_total} UAVs, "
+                         f"{report.threshold:g} m, {report.time_model!r}")
 
 
 def _graph(nodes, adjacency):
@@ -348,17 +376,52 @@ def conflict_graph(report: CollisionReport, nodes=None):
 def dsatur_batches(graph) -> list:
     """DSatur colouring of the conflict graph (Brelaz 1979) as batches, largest first.
 
+    The next UAV coloured is the one whose neighbours already use the most
+    distinct colours (its *saturation*), ties broken by degree, then by the
+    graph's node order; it takes the smallest colour none of its neighbours
+    has. That is networkx's ``greedy_color(strategy="DSATUR")`` choice for
+    choice (``tests/test_batching.py``), computed in time linear in the
+    edges per step instead of a full pass over every node's colour sets.
+
     Returns
     -------
     list of list of int
     """
-    import networkx as nx
-
-    colour = nx.coloring.greedy_color(graph, strategy="DSATUR")
+    nodes = list(graph.nodes)
+    colour = _dsatur(nodes, {u: list(graph[u]) for u in nodes})
     groups: dict[int, list] = {}
-    for u in sorted(graph.nodes):
+    for u in sorted(nodes):
         groups.setdefault(colour[u], []).append(int(u))
     return sorted(groups.values(), key=lambda g: (-len(g), g[0]))
+
+
+def _dsatur(nodes: list, neighbours: dict) -> dict:
+    """DSatur colours ``{node: colour}`` (ties: degree, then the order of ``nodes``)."""
+    m = len(nodes)
+    if m == 0:
+        return {}
+    index = {u: i for i, u in enumerate(nodes)}
+    nbrs = [[index[v] for v in neighbours[u]] for u in nodes]
+    degree = np.array([len(x) for x in nbrs], dtype=np.int64)
+    saturation = np.zeros(m, dtype=np.int64)
+    seen: list[set] = [set() for _ in range(m)]
+    colour = np.full(m, -1, dtype=np.int64)
+    score = degree.astype(np.int64)  # saturation * (max degree + 1) + degree
+    scale = int(degree.max()) + 1
+    for _ in range(m):
+        i = int(np.argmax(score))  # the first of the largest: ties in node order
+        used = {int(colour[j]) for j in nbrs[i] if colour[j] >= 0}
+        c = 0
+        while c in used:
+            c += 1
+        colour[i] = c
+        score[i] = -1
+        for j in nbrs[i]:
+            if colour[j] < 0 and c not in seen[j]:
+                seen[j].add(c)
+                saturation[j] += 1
+                score[j] = saturation[j] * scale + degree[j]
+    return {u: int(colour[i]) for u, i in index.items()}
 
 
 def clique_bound(graph) -> tuple:

@@ -34,7 +34,7 @@ from .avoidance import (DEFAULT_BUDGET, MODES, AvoidanceResult, _manoeuvre, _pat
 from .batching import (Batches, baseline_batches, clique_bound, conflict_graph, dsatur_batches,
                        icdab_batches)
 from .detection import TIME_MODELS, CollisionReport, detect_collisions, distance_threshold
-from .schedule import GROUND_RULES, ScheduleResult, smallest_safe_delay
+from .schedule import GROUND_RULES, ScheduleResult, close_points, smallest_safe_delay
 from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
                          strategy_record)
 
@@ -132,6 +132,9 @@ class ICDABResult(SummaryDisplay):
     parameters: dict = field(default_factory=dict)
     detection_linear: CollisionReport | None = None
     remaining_linear: CollisionReport | None = None
+    # the close points of the avoided paths that the schedule search used (shared by
+    # other batchings of the same paths; see .schedule.close_points)
+    _points: tuple | None = field(default=None, repr=False)
 
     @property
     def time_model(self) -> str:
@@ -160,7 +163,8 @@ class ICDABResult(SummaryDisplay):
         return icdab_batches(self.avoidance.positions, listed,
                              self.parameters["collision_radius"],
                              threshold=self.parameters["threshold"], time_model=time_model,
-                             method=method, airborne_only=self.parameters["airborne_only"])
+                             method=method, airborne_only=self.parameters["airborne_only"],
+                             report=self.remaining_in(time_model))
 
     def listed_in(self, time_model: str) -> list:
         """The list that ICDAB batching takes in ``time_model`` (see :attr:`batching_list`)."""
@@ -319,7 +323,8 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
               alignment: str = "centred", threshold: float | None = None,
               ground: str = "absent", budget: int = DEFAULT_BUDGET, verify: bool = True,
               max_delay: float | None = None, time_model: str = "linear",
-              airborne_only: bool = False, times: Any = None) -> ICDABResult:
+              airborne_only: bool = False, times: Any = None,
+              _detections: tuple | None = None) -> ICDABResult:
     """Run the whole ICDAB: detect, avoid, batch, verify.
 
     Paper section 3.3 (and the Table 8 comparison with the standard
@@ -402,12 +407,16 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
     require_memory(icdab_memory(swarm.n_uavs, swarm.n_samples),
                    f"ICDAB on {swarm.n_uavs} UAVs x {swarm.n_samples} samples")
 
-    detection = detect_collisions(swarm.positions, radius, threshold=thr, airborne_only=air)
-    detection_linear = detect_collisions(swarm.positions, radius, threshold=thr,
-                                         time_model="linear", airborne_only=air)
+    if _detections is not None:  # another run's detections of the same paths and settings
+        detection, detection_linear = _detections
+    else:
+        detection = detect_collisions(swarm.positions, radius, threshold=thr, airborne_only=air)
+        detection_linear = detect_collisions(swarm.positions, radius, threshold=thr,
+                                             time_model="linear", airborne_only=air)
     avoidance = avoid_collisions(swarm, radius, safe, mode=mode, limit=limit, k=k,
                                  padding=padding, direction=direction, alignment=alignment,
-                                 threshold=thr, budget=budget, airborne_only=air)
+                                 threshold=thr, budget=budget, airborne_only=air,
+                                 _shared={"before": detection})
     remaining_linear = detect_collisions(avoidance.positions, radius, threshold=thr,
                                          time_model="linear", airborne_only=air)
     remaining = avoidance.remaining if time_model == "samples" else remaining_linear
@@ -417,15 +426,17 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
         on = set(listed)
         listed += [int(u) for u in remaining.uavs if int(u) not in on]
     batches = icdab_batches(avoidance.positions, listed, radius, threshold=thr,
-                            time_model=time_model, airborne_only=air)
+                            time_model=time_model, airborne_only=air, report=remaining)
     report = detection if time_model == "samples" else detection_linear
     baseline = baseline_batches(swarm.positions, radius, threshold=thr, report=report,
                                 time_model=time_model)
-    schedule = None
+    schedule = points = None
     if verify:
+        points = close_points(avoidance.positions, thr)
         schedule = smallest_safe_delay(avoidance.positions, batches, swarm.times, radius,
                                        threshold=thr, ground=ground, max_delay=max_delay,
-                                       time_model=time_model, airborne_only=air)
+                                       time_model=time_model, airborne_only=air,
+                                       report=remaining_linear, _points=points)
     params = {"collision_radius": radius, "safe_distance": safe, "threshold": thr,
               "limit": limit if mode == "modified" else None, "mode": mode, "k": k,
               "padding": avoidance.parameters["padding"],
@@ -438,7 +449,8 @@ def run_icdab(data: Trajectories, collision_radius: float = 0.5, safe_distance: 
     return ICDABResult(trajectories=swarm, detection=detection, avoidance=avoidance,
                        batches=batches, baseline=baseline, schedule=schedule,
                        batching_list=listed, parameters=params,
-                       detection_linear=detection_linear, remaining_linear=remaining_linear)
+                       detection_linear=detection_linear, remaining_linear=remaining_linear,
+                       _points=points)
 
 
 def batching_bounds(result: ICDABResult) -> dict:

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import InputError, choice, finite_array, positive_int, real
+from .._checks import InputError, choice, finite_array, positive, positive_int, real
 from .._display import SummaryDisplay
 from ..data import as_positions, as_trajectories
 from .batching import Batches
@@ -55,6 +55,7 @@ from .detection import (TIME_MODELS, CollisionReport, _sq, detect_collisions,
 __all__ = [
     "GROUND_RULES",
     "ScheduleResult",
+    "close_points",
     "collision_curve",
     "sample_period",
     "schedule_positions",
@@ -367,9 +368,38 @@ def verify_schedule(positions, batches, delay_samples, collision_radius: float =
                              time_model=time_model, times=clock)
 
 
+def close_points(positions: np.ndarray, threshold: float) -> tuple:
+    """Every pair of points of two different UAVs closer than ``threshold``, at any two samples.
+
+    The raw material of :func:`collision_curve` (one k-d tree over every
+    (UAV, sample) point), which depends on the paths only: batchings of the
+    same paths can share it.
+
+    Returns
+    -------
+    (ua, sa, ub, sb) : tuple of numpy.ndarray of int
+        UAV and sample of the first and the second point of each pair.
+    """
+    from scipy.spatial import cKDTree
+
+    pos = as_positions(positions)
+    s = pos.shape[1]
+    thr = positive(threshold, "threshold")
+    pts = pos.reshape(-1, 3)
+    cand = cKDTree(pts).query_pairs(r=thr, p=np.inf, output_type="ndarray")
+    a, b = cand[:, 0], cand[:, 1]
+    keep = a // s != b // s  # two points of one UAV are no conflict
+    a, b = a[keep], b[keep]
+    d = pts[b] - pts[a]
+    keep = _sq(d[:, 0], d[:, 1], d[:, 2]) < thr * thr
+    a, b = a[keep], b[keep]
+    return a // s, a % s, b // s, b % s
+
+
 def collision_curve(positions, batches, max_delay_samples: int, collision_radius: float = 0.5,
                     threshold: float | None = None, ground: str = "absent", *,
-                    time_model: str = "samples", airborne_only: bool = False):
+                    time_model: str = "samples", airborne_only: bool = False,
+                    _points: tuple | None = None):
     """Colliding pairs of the whole schedule for every delay 0 .. ``max_delay_samples``.
 
     At the samples only: the curve is read at once from every pair of close
@@ -398,7 +428,6 @@ def collision_curve(positions, batches, max_delay_samples: int, collision_radius
     if choice(time_model, "time_model", TIME_MODELS) != "samples":
         raise InputError("collision_curve counts at the samples only (time_model='samples'); "
                          "use verify_schedule(..., time_model='linear') at a given delay")
-    from scipy.spatial import cKDTree
 
     pos = as_positions(positions)
     n, s, _ = pos.shape
@@ -409,18 +438,10 @@ def collision_curve(positions, batches, max_delay_samples: int, collision_radius
     bidx = _batch_index(batches, n)
     thr2 = thr * thr
 
-    # every close pair of points, at any two samples
-    pts = pos.reshape(-1, 3)
-    cand = cKDTree(pts).query_pairs(r=thr, p=np.inf, output_type="ndarray")
-    a, b = cand[:, 0], cand[:, 1]
-    d = pts[b] - pts[a]
-    keep = _sq(d[:, 0], d[:, 1], d[:, 2]) < thr2
-    a, b = a[keep], b[keep]
-    ua, sa, ub, sb = a // s, a % s, b // s, b % s
-    keep = ua != ub
+    ua, sa, ub, sb = _points if _points is not None else close_points(pos, thr)
     if airborne_only:
-        keep &= (sa > 0) & (sa < s - 1) & (sb > 0) & (sb < s - 1)
-    ua, sa, ub, sb = ua[keep], sa[keep], ub[keep], sb[keep]
+        keep = (sa > 0) & (sa < s - 1) & (sb > 0) & (sb < s - 1)
+        ua, sa, ub, sb = ua[keep], sa[keep], ub[keep], sb[keep]
     pa, pb = bidx[ua], bidx[ub]
     same = pa == pb
     within = np.unique((np.minimum(ua, ub) * n + np.maximum(ua, ub))[same & (sa == sb)]).size
@@ -519,7 +540,9 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
                         threshold: float | None = None, ground: str = "absent",
                         max_delay: float | None = None, *,
                         time_model: str = "samples",
-                        airborne_only: bool = False) -> ScheduleResult:
+                        airborne_only: bool = False,
+                        report: CollisionReport | None = None,
+                        _points: tuple | None = None) -> ScheduleResult:
     """The smallest whole-sample delay between batches that makes the schedule collision-free.
 
     Beyond the paper (SPEC section 3). Safe means that detection over all
@@ -550,6 +573,11 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
     airborne_only : bool
         Leave every UAV's fixed take-off and landing samples out of every
         check (the sensitivity case; needs ``ground='absent'``).
+    report : CollisionReport, optional
+        ``'linear'``: detection in continuous time already run over all UAVs
+        of ``positions`` (same threshold and ``airborne_only``), from which
+        the conflicts inside the batches are read instead of detecting them
+        batch by batch.
 
     Returns
     -------
@@ -574,7 +602,7 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
     bidx = _batch_index(batches, n)
     n_batches = int(bidx.max()) + 1
     curve, within, pads = collision_curve(pos, batches, big_m, collision_radius, threshold, ground,
-                                          airborne_only=airborne_only)
+                                          airborne_only=airborne_only, _points=_points)
     if n_batches == 1:
         zero = [0] if curve[0] == 0 else []
     else:
@@ -595,7 +623,8 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
                                f"{report.n_pairs} != {int(curve[checked])}")
         checks.append((checked, report.n_pairs))
     else:
-        within = _within_batch_pairs(pos, bidx, collision_radius, threshold, airborne_only)
+        within = _within_batch_pairs(pos, bidx, collision_radius, threshold, airborne_only,
+                                     report)
         m, report = None, None
         for candidate in (zero if within == 0 else []):
             rep = check(candidate)
@@ -619,8 +648,17 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
         flight_time=(s - 1) * dt, time_model=time_model, checks=tuple(checks))
 
 
-def _within_batch_pairs(pos, bidx, collision_radius, threshold, airborne_only) -> int:
+def _within_batch_pairs(pos, bidx, collision_radius, threshold, airborne_only,
+                        report=None) -> int:
     """Pairs of one batch that conflict in continuous time (the same at every delay)."""
+    if report is not None:
+        thr = distance_threshold(collision_radius, threshold)
+        if (report.n_total != pos.shape[0] or report.time_model != "linear"
+                or report.threshold != thr):
+            raise InputError(f"report must be a detection in continuous time over all "
+                             f"{pos.shape[0]} UAVs with threshold {thr:g} m")
+        pairs = report.pairs
+        return int(np.count_nonzero(bidx[pairs[:, 0]] == bidx[pairs[:, 1]]))
     total = 0
     for b in range(int(bidx.max()) + 1):
         members = np.flatnonzero(bidx == b)

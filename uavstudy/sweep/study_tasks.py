@@ -8,7 +8,14 @@ and both let those functions check every parameter before any cell runs.
 ``"icdab"``
     One ICDAB run (paper section 3.3, chapter 4) on a generated swarm: the
     seed is the swarm's. Keys: ``n_uavs``, ``generator`` and every keyword of
-    ``run_icdab``.
+    ``run_icdab`` but ``times`` (a generated swarm carries its own clock).
+``"icdab_seeds"``
+    Chapter 4's figures on one generated swarm, the seed being the swarm's:
+    :func:`uavstudy.icdab.seeds.seed_record`, one flat record with every
+    figure of Tables 8 and 9 in both time models, the take-off table, the pad
+    floor, the airborne-only case, standard avoidance without the pad
+    collisions, the cascade and the flyability of both paddings. Keys:
+    :data:`uavstudy.icdab.seeds.SEED_DEFAULTS`.
 ``"train"``
     One network of chapter 2 (paper section 4.1): the seed is the training
     seed (division and initial weights). Keys: ``axis``, ``activation``,
@@ -30,6 +37,7 @@ from .tasks import REQUIRED, Task
 __all__ = [
     "icdab_cell",
     "icdab_record",
+    "icdab_seeds_cell",
     "signature_keys",
     "study_tasks",
     "train_cell",
@@ -38,11 +46,13 @@ __all__ = [
 
 
 def study_tasks() -> tuple:
-    """The study's tasks, ``icdab`` and ``train``."""
+    """The study's tasks, ``icdab``, ``train`` and ``icdab_seeds``."""
     return (Task("icdab", icdab_cell, _icdab_keys, _icdab_validate,
                  "one ICDAB run on a generated swarm (chapter 4); seed = swarm seed"),
             Task("train", train_cell, _train_keys, _train_validate,
-                 "one network of chapter 2; seed = training seed"))
+                 "one network of chapter 2; seed = training seed"),
+            Task("icdab_seeds", icdab_seeds_cell, _icdab_seeds_keys, _icdab_seeds_validate,
+                 "every figure of chapter 4 on one generated swarm; seed = swarm seed"))
 
 
 # --- reading keys from signatures ------------------------------------------------------------
@@ -128,7 +138,9 @@ def _swarm_defaults() -> dict:
 def _icdab_keys() -> dict:
     from ..icdab.pipeline import run_icdab
 
-    return {**_swarm_defaults(), **signature_keys(run_icdab)}
+    # the clock comes with the generated swarm; private keywords are not parameters
+    skip = {p for p in signature_keys(run_icdab) if p == "times" or p.startswith("_")}
+    return {**_swarm_defaults(), **signature_keys(run_icdab, skip=skip)}
 
 
 @functools.lru_cache(maxsize=1)
@@ -185,7 +197,7 @@ def icdab_record(result) -> dict:
     ``largest_batch`` and the standard baseline's ``baseline_n_batches`` and
     ``baseline_largest_batch``. Schedule, when verified (else None):
     ``delay_s``, ``takeoff_makespan_s``, ``mission_makespan_s`` and ``safe``
-    (zero collisions at the samples of the whole schedule). Path-length
+    (zero collisions over the whole schedule, in the run's ``time_model``). Path-length
     increase per UAV: ``path_increase_mean_m``, ``path_increase_max_m``.
 
     (The detection's count of UAVs is ``n_colliding_uavs`` here: ``n_uavs`` is
@@ -226,6 +238,29 @@ def icdab_record(result) -> dict:
 
 def _float_or_none(v):
     return None if v is None else float(v)
+
+
+# --- the built-in task "icdab_seeds" ---------------------------------------------------------
+def _icdab_seeds_keys() -> dict:
+    from ..icdab.seeds import SEED_DEFAULTS
+
+    return dict(SEED_DEFAULTS)
+
+
+def _icdab_seeds_validate(params: dict) -> dict:
+    from ..icdab.seeds import check_seed_params
+
+    return check_seed_params(params)
+
+
+def icdab_seeds_cell(params: dict, seed: int) -> dict:
+    """The ``icdab_seeds`` task: :func:`uavstudy.icdab.seeds.seed_record` (chapter 4).
+
+    Paper sections 3.3 and 4.2; the seed is the swarm's.
+    """
+    from ..icdab.seeds import seed_record
+
+    return seed_record(params, seed)
 
 
 # --- the built-in task "train" ---------------------------------------------------------------

@@ -1,0 +1,288 @@
+"""Take-off time as the outcome: every strategy at its smallest safe delay (beyond the paper).
+
+The paper's case for ICDAB (section 1) is that fewer batches "reduce overall
+takeoff time". Batch counts alone do not say so: a batching with fewer batches
+may need a longer wait between them. :func:`takeoff_strategies` measures the
+outcome itself. For each strategy it batches the UAVs, searches the smallest
+whole-sample delay between consecutive batches that makes the whole schedule
+collision-free (:func:`.schedule.smallest_safe_delay`, in ``time_model``:
+by default in continuous time, for straight flight between samples), and
+reports the take-off makespan ``(batches - 1) x delay`` beside the batches,
+the path-length cost and the UAVs manipulated.
+
+The strategies (:data:`STRATEGIES`, in this order):
+
+``all_at_once``
+    Every UAV takes off together, no batching: the setting of the paper's
+    detection. Not safe; its conflicts are reported.
+``standard``
+    The paper's standard batching (Table 8's "before"): the UAVs in no
+    collision fly first, the rest are batched greedily in index order; no
+    avoidance.
+``greedy_all``
+    Greedy (first-fit) batching over all UAVs in index order, no avoidance:
+    the fair baseline for DSatur.
+``dsatur``
+    DSatur colouring of the conflict graph over all UAVs (Brelaz 1979), no
+    avoidance; batches largest first.
+``icdab``
+    ICDAB as the paper describes it: modified avoidance with the triangle
+    padding, then the batching list batched greedily.
+``icdab_dsatur``
+    The same avoidance, the batching list coloured with DSatur.
+``icdab_smooth``
+    ICDAB with the flyable padding of :mod:`.smooth` (beyond the paper).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .._checks import InputError, choice, positive, positive_int
+from ..data import as_trajectories
+from ..data.convert import Trajectories
+from .avoidance import path_lengths
+from .batching import (Batches, baseline_batches, conflict_graph, dsatur_batches,
+                       greedy_batches)
+from .detection import TIME_MODELS, detect_collisions, distance_threshold
+from .schedule import GROUND_RULES, close_points, smallest_safe_delay
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from .pipeline import ICDABResult
+
+__all__ = ["STRATEGIES", "STRATEGY_COLUMNS", "TakeoffPlan", "takeoff_plans", "takeoff_strategies"]
+
+#: key -> the strategy's name in the tables (the paper's words where it has them).
+STRATEGIES = {
+    "all_at_once": "all at once (no batching)",
+    "standard": "standard batching, no avoidance (the paper's 'before')",
+    "greedy_all": "greedy over all UAVs in index order, no avoidance",
+    "dsatur": "DSatur colouring, no avoidance",
+    "icdab": "ICDAB (the paper: modified avoidance, greedy batching)",
+    "icdab_dsatur": "ICDAB with DSatur on its batching list",
+    "icdab_smooth": "ICDAB with the smooth padding (flyable)",
+}
+
+#: Columns of :func:`takeoff_strategies`, in order.
+STRATEGY_COLUMNS = (
+    "strategy", "avoidance", "n_batches", "largest_batch", "delay_s", "takeoff_makespan_s",
+    "mission_makespan_s", "safe", "n_conflict_pairs", "n_manipulations", "n_uavs_manipulated",
+    "path_increase_total_m", "path_increase_max_m", "share_unflyable",
+)
+
+
+@dataclass(frozen=True, eq=False)
+class TakeoffPlan:
+    """One strategy's paths and batches, in launch order.
+
+    Attributes
+    ----------
+    key : str
+        The strategy (:data:`STRATEGIES`).
+    positions : numpy.ndarray, shape (n_uavs, n_samples, 3)
+        The paths flown (after avoidance where the strategy avoids).
+    batches : Batches
+    result : ICDABResult or None
+        The ICDAB run behind it (None without avoidance).
+    """
+
+    key: str
+    positions: np.ndarray
+    batches: Batches
+    result: Any = None
+
+
+def takeoff_plans(data: Trajectories, collision_radius: float = 0.5,
+                  safe_distance: float = 0.5, *, limit: int = 10, k: int = 5,
+                  threshold: float | None = None, time_model: str = "linear",
+                  ground: str = "absent", max_delay: float | None = None,
+                  icdab: "ICDABResult | None" = None, icdab_smooth: "ICDABResult | None" = None,
+                  times: Any = None) -> dict:
+    """Every strategy's paths and batches (:class:`TakeoffPlan`), keyed as :data:`STRATEGIES`.
+
+    Parameters are those of :func:`takeoff_strategies`. ``all_at_once`` is one
+    batch of every UAV.
+    """
+    from .pipeline import run_icdab
+
+    radius = positive(collision_radius, "collision_radius")
+    safe = positive(safe_distance, "safe_distance")
+    limit = positive_int(limit, "limit")
+    k = positive_int(k, "k")
+    time_model = choice(time_model, "time_model", TIME_MODELS)
+    ground = choice(ground, "ground", GROUND_RULES)
+    thr = distance_threshold(radius, threshold)
+    swarm = as_trajectories(data, times=times)
+    pos = swarm.positions
+    run = dict(limit=limit, k=k, threshold=thr, ground=ground, max_delay=max_delay,
+               time_model=time_model)
+    for name, given in (("icdab", icdab), ("icdab_smooth", icdab_smooth)):
+        if given is not None:
+            _check_given(given, name, pos, radius, safe, run)
+    tri = icdab if icdab is not None else run_icdab(swarm, radius, safe, padding="triangle", **run)
+    smooth = icdab_smooth if icdab_smooth is not None else run_icdab(
+        swarm, radius, safe, padding="smooth", _detections=(tri.detection, tri.detection_linear),
+        **run)
+    report = tri.detection_in(time_model)
+    plans = {
+        "all_at_once": _batches([range(swarm.n_uavs)], "all at once", time_model),
+        "standard": baseline_batches(pos, radius, threshold=thr, report=report,
+                                     time_model=time_model),
+        "greedy_all": _batches(greedy_batches(range(swarm.n_uavs), report.adjacency()),
+                               "greedy all", time_model),
+        "dsatur": _batches(dsatur_batches(conflict_graph(report)), "dsatur all", time_model),
+    }
+    out = {key: TakeoffPlan(key, pos, b) for key, b in plans.items()}
+    out["icdab"] = TakeoffPlan("icdab", tri.avoidance.positions, tri.batches, tri)
+    out["icdab_dsatur"] = TakeoffPlan("icdab_dsatur", tri.avoidance.positions,
+                                      tri.batches_in(time_model, "dsatur"), tri)
+    out["icdab_smooth"] = TakeoffPlan("icdab_smooth", smooth.avoidance.positions,
+                                      smooth.batches, smooth)
+    return out
+
+
+def takeoff_strategies(data: Trajectories, collision_radius: float = 0.5,
+                       safe_distance: float = 0.5, *, limit: int = 10, k: int = 5,
+                       threshold: float | None = None, time_model: str = "linear",
+                       ground: str = "absent", max_delay: float | None = None,
+                       icdab: "ICDABResult | None" = None,
+                       icdab_smooth: "ICDABResult | None" = None,
+                       times: Any = None, plans: dict | None = None) -> "pd.DataFrame":
+    """Every take-off strategy at its smallest safe delay: batches, waits, take-off time, cost.
+
+    Beyond the paper: the outcome its section 1 argues for (take-off time),
+    measured. See the module notes for the strategies.
+
+    Parameters
+    ----------
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
+        The paths before avoidance.
+    collision_radius, safe_distance, limit, k, threshold, ground, max_delay
+        As :func:`uavstudy.icdab.run_icdab` (modified avoidance, the paper's
+        direction and alignment).
+    time_model : {'linear', 'samples'}
+        Of every conflict, batch and schedule check: ``'linear'`` (the
+        default) in continuous time for straight flight between samples;
+        ``'samples'`` at the samples only (the paper's reading).
+    icdab, icdab_smooth : ICDABResult, optional
+        Runs already made with the triangle and the smooth padding on the same
+        paths, parameters and time model (saves running them again).
+    times : array_like, optional
+        Sample times of a bare array, seconds.
+    plans : dict, optional
+        :func:`takeoff_plans` of the same arguments, already made.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by the strategy's key (:data:`STRATEGIES`), the columns of
+        :data:`STRATEGY_COLUMNS`: its name (``strategy``), whether it changes
+        paths (``avoidance``), ``n_batches``, ``largest_batch``, the smallest
+        safe delay ``delay_s`` (NaN where none is found or there is one batch),
+        ``takeoff_makespan_s`` (first to last take-off), ``mission_makespan_s``
+        (first take-off to last landing), ``safe``, ``n_conflict_pairs`` (of
+        the whole schedule at that delay, or, all at once, of the swarm),
+        ``n_manipulations``, ``n_uavs_manipulated``, the path-length increase
+        ``path_increase_total_m`` and ``path_increase_max_m`` (metres), and
+        ``share_unflyable`` (UAVs whose paths break the flight model's limits,
+        :func:`.flyability.flyability`).
+
+    Examples
+    --------
+    >>> from uavstudy.data import generate_swarm
+    >>> t = takeoff_strategies(generate_swarm(40, seed=3, start_range=(10, 16)))
+    >>> t.index.tolist()[:3], bool(t.loc["icdab", "safe"])
+    (['all_at_once', 'standard', 'greedy_all'], True)
+    """
+    import pandas as pd
+
+    from .flyability import flyability
+
+    radius = positive(collision_radius, "collision_radius")
+    time_model = choice(time_model, "time_model", TIME_MODELS)
+    thr = distance_threshold(radius, threshold)
+    swarm = as_trajectories(data, times=times)
+    pos, t = swarm.positions, swarm.times
+    if plans is None:
+        plans = takeoff_plans(swarm, radius, safe_distance, limit=limit, k=k, threshold=thr,
+                              time_model=time_model, ground=ground, max_delay=max_delay,
+                              icdab=icdab, icdab_smooth=icdab_smooth)
+    if list(plans) != list(STRATEGIES):
+        raise InputError(f"plans must hold every strategy, in order: {', '.join(STRATEGIES)}")
+    ground = choice(ground, "ground", GROUND_RULES)
+    tri = plans["icdab"].result
+    report = tri.detection_in(time_model)
+    fly_input = flyability(pos, times=t)["share_unflyable"]
+    rows = {"all_at_once": {
+        "avoidance": False, "n_batches": 1, "largest_batch": swarm.n_uavs, "delay_s": math.nan,
+        "takeoff_makespan_s": 0.0, "mission_makespan_s": float(t[-1] - t[0]),
+        "safe": report.n_pairs == 0, "n_conflict_pairs": report.n_pairs, "n_manipulations": 0,
+        "n_uavs_manipulated": 0, "path_increase_total_m": 0.0, "path_increase_max_m": 0.0,
+        "share_unflyable": fly_input}}
+    points = close_points(pos, thr)  # shared by the three batchings of the same paths
+    for key in ("standard", "greedy_all", "dsatur"):
+        rows[key] = {"avoidance": False,
+                     **_schedule_row(pos, plans[key].batches, t, radius, thr, ground, max_delay,
+                                     time_model, report=report, points=points),
+                     "n_manipulations": 0, "n_uavs_manipulated": 0, "path_increase_total_m": 0.0,
+                     "path_increase_max_m": 0.0, "share_unflyable": fly_input}
+    for key in ("icdab", "icdab_dsatur", "icdab_smooth"):
+        plan = plans[key]
+        result, batches, after = plan.result, plan.batches, plan.positions
+        inc = path_lengths(after) - path_lengths(pos)
+        sched = (result.schedule if batches is result.batches and result.schedule is not None
+                 else None)
+        rows[key] = {"avoidance": True,
+                     **_schedule_row(after, batches, t, radius, thr, ground, max_delay,
+                                     time_model, sched, report=result.remaining_in(time_model),
+                                     points=result._points),
+                     "n_manipulations": result.avoidance.total_manipulations,
+                     "n_uavs_manipulated": int(np.count_nonzero(result.avoidance.manipulations)),
+                     "path_increase_total_m": float(inc.sum()),
+                     "path_increase_max_m": float(inc.max()),
+                     "share_unflyable": flyability(after, times=t)["share_unflyable"]}
+    table = pd.DataFrame.from_dict(rows, orient="index")
+    table.insert(0, "strategy", [STRATEGIES[key] for key in table.index])
+    table.index.name = "key"
+    return table[list(STRATEGY_COLUMNS)]
+
+
+def _batches(groups, method: str, time_model: str) -> Batches:
+    return Batches(tuple(np.asarray(g, dtype=np.int64) for g in groups), free_batch=False,
+                   method=method, time_model=time_model)
+
+
+def _schedule_row(pos, batches, times, radius, thr, ground, max_delay, time_model,
+                  sched=None, report=None, points=None) -> dict:
+    """Batches, the smallest safe delay and the makespans of one strategy."""
+    if sched is None:
+        sched = smallest_safe_delay(pos, batches, times, radius, threshold=thr, ground=ground,
+                                    max_delay=max_delay, time_model=time_model,
+                                    report=report if time_model == "linear" else None,
+                                    _points=points)
+    nan = math.nan
+    return {"n_batches": batches.n_batches, "largest_batch": batches.largest,
+            "delay_s": nan if sched.delta is None or batches.n_batches < 2 else float(sched.delta),
+            "takeoff_makespan_s": nan if sched.delta is None else float(sched.takeoff_makespan),
+            "mission_makespan_s": nan if sched.delta is None else float(sched.mission_makespan),
+            "safe": bool(sched.safe), "n_conflict_pairs": sched.verification.n_pairs}
+
+
+def _check_given(result, name: str, pos, radius, safe, run) -> None:
+    """A run passed in must be of the same paths and settings."""
+    p = result.parameters
+    want = {"collision_radius": radius, "safe_distance": safe, "limit": run["limit"],
+            "k": run["k"], "threshold": run["threshold"], "ground": run["ground"],
+            "time_model": run["time_model"], "mode": "modified", "direction": "z",
+            "alignment": "centred", "airborne_only": False,
+            "padding": "smooth" if name == "icdab_smooth" else "triangle"}
+    bad = [key for key, value in want.items() if p.get(key) != value]
+    if bad or result.schedule is None or not np.array_equal(result.trajectories.positions, pos):
+        what = ", ".join(bad) if bad else "its paths or its schedule"
+        raise InputError(f"{name} must be a verified run of the same paths and settings; "
+                         f"it differs in {what}")
