@@ -304,3 +304,71 @@ def test_nan_waypoints_and_bad_shapes():
     with pytest.raises(InputError) as e:
         simulate_flight(short_routes(2, 0), TP, np.arange(50.0), np.random.default_rng(0))
     assert "sample_times" in _one_line(e)
+
+
+# --- tracking a given sampled path -------------------------------------------------------
+def test_the_polyline_reference_is_the_straight_segments():
+    from uavstudy.data.flight import _polyline_reference
+
+    rng = np.random.default_rng(3)
+    pos = rng.normal(size=(4, 6, 3))
+    t = np.array([0.0, 1.0, 2.5, 3.0, 4.0, 6.0])
+    ref = _polyline_reference(pos, t)
+    at = np.array([0.0, 0.25, 2.5, 2.75, 6.0])
+    P, V = ref(at)
+    assert P.shape == V.shape == (5, 3, 4)
+    np.testing.assert_allclose(P[0], pos[:, 0].T)
+    np.testing.assert_allclose(P[1], (0.75 * pos[:, 0] + 0.25 * pos[:, 1]).T)
+    np.testing.assert_allclose(P[2], pos[:, 2].T)  # a sample: exactly on it
+    np.testing.assert_allclose(P[3], (0.5 * pos[:, 2] + 0.5 * pos[:, 3]).T)
+    np.testing.assert_allclose(P[4], pos[:, 5].T)
+    np.testing.assert_allclose(V[1], ((pos[:, 1] - pos[:, 0]) / 1.0).T)
+    np.testing.assert_allclose(V[2], ((pos[:, 3] - pos[:, 2]) / 0.5).T)  # the segment it starts
+    np.testing.assert_allclose(V[4], ((pos[:, 5] - pos[:, 4]) / 2.0).T)  # the last one at the end
+
+
+def test_a_sampled_minjerk_path_is_tracked_as_closely_as_its_waypoints():
+    from uavstudy.data.flight import track_path
+
+    swarm = generate_swarm(30, seed=2)
+    t = swarm.times
+    flown = track_path(swarm.positions, t, 0, wind_gust=0, sensor_noise=0)
+    err = np.linalg.norm(flown - swarm.positions, axis=-1)
+    assert err.max() < 0.05 and flown.shape == swarm.positions.shape
+    np.testing.assert_array_equal(flown[:, 0], swarm.positions[:, 0])  # at rest on its pad
+    # the same loop through the waypoints' smooth reference lands within centimetres
+    wp = swarm.waypoints
+    direct = simulate_flight(wp, swarm.time_points, t, 0, wind_gust=0, sensor_noise=0)
+    assert np.abs(direct - flown).max() < 0.05
+
+
+def test_a_step_too_steep_is_flown_within_the_limits_and_lags():
+    from uavstudy.data.flight import track_path
+
+    t = np.arange(41.0)
+    path = np.zeros((1, 41, 3))
+    path[0, :, 0] = 10.0 + t  # 1 m/s east
+    path[0, 1:-1, 2] = 10.0
+    path[0, 20, 2] = 16.0     # a 6 m spike for one sample
+    flown = track_path(path, t, 0, wind_gust=0, sensor_noise=0, time_step=0.02)
+    climb = np.diff(flown[0, :, 2]) / 1.0
+    # the climb command is clipped at 2 m/s; the flown climb overshoots it by under 1 %
+    assert 1.9 < climb.max() <= 2.0 * 1.01
+    assert flown[0, 20, 2] < 13.0     # so the spike is not reached
+    # gusts make every run different, the same seed the same run
+    a = track_path(path, t, 5)
+    assert np.array_equal(a, track_path(path, t, 5)) and not np.array_equal(a, flown)
+
+
+def test_tracking_refuses_bad_input_in_one_line():
+    from uavstudy.data.flight import track_path
+
+    t = np.arange(5.0)
+    with pytest.raises(InputError, match="positions must have shape"):
+        track_path(np.zeros((2, 5)), t)
+    with pytest.raises(InputError, match="times must hold 5"):
+        track_path(np.zeros((2, 5, 3)), np.arange(4.0))
+    with pytest.raises(InputError, match="time_step"):
+        track_path(np.zeros((2, 5, 3)), t, sample_times=[0.0, 0.013])
+    with pytest.raises(InputError, match="finite"):
+        track_path(np.full((2, 5, 3), np.nan), t)

@@ -185,6 +185,7 @@ __all__ = [
     "flight_parameters",
     "simulate_flight",
     "simulate_flight_history",
+    "track_path",
     "attitude_loop",
     "thrust_loop",
     "thrust_vector_command",
@@ -484,14 +485,61 @@ def _check_inputs(waypoints: ArrayLike, time_points: ArrayLike, sample_times: Ar
     return wp, tp, st, index
 
 
+def _minjerk_reference(wp: np.ndarray, tp: np.ndarray):
+    """The reference provider of :func:`simulate_flight`: the minimum-jerk path and its velocity."""
+    n = wp.shape[0]
+    W = wp.transpose(1, 2, 0).reshape(tp.size, 3 * n)
+
+    def reference(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        P_ref = (minimum_jerk_basis(tp, t, 0) @ W).reshape(t.size, 3, n)
+        V_ref = (minimum_jerk_basis(tp, t, 1) @ W).reshape(t.size, 3, n)
+        return P_ref, V_ref
+
+    return reference
+
+
+def _polyline_reference(positions: np.ndarray, times: np.ndarray):
+    """A sampled path as reference: the straight segments between samples, each at its velocity.
+
+    At a sample the reference takes the segment that starts there (the last
+    one at the last sample).
+    """
+    seg = np.diff(positions, axis=1)                          # (n, s - 1, 3)
+    vel = seg / np.diff(times)[None, :, None]
+    last = times.size - 2
+
+    def reference(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, last)
+        u = (t - times[k]) / (times[k + 1] - times[k])
+        P_ref = positions[:, k] + u[None, :, None] * seg[:, k]   # (n, m, 3)
+        return P_ref.transpose(1, 2, 0), vel[:, k].transpose(1, 2, 0)
+
+    return reference
+
+
 def _fly(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
          rng: int | np.random.Generator | None, params: dict,
          history: bool = False) -> Any:
-    """Integrate the closed loop; return the records at the samples (and every step)."""
+    """Integrate the closed loop through the waypoints' minimum-jerk reference."""
     h = params["time_step"]
     wp, tp, st, sample_index = _check_inputs(waypoints, time_points, sample_times, h)
+    return _integrate(wp[:, 0, :], tp[0], tp[-1], st, sample_index,
+                      _minjerk_reference(wp, tp), rng, params, history)
+
+
+def _integrate(initial: np.ndarray, t_first: float, t_last: float, st: np.ndarray,
+               sample_index: np.ndarray, reference, rng: int | np.random.Generator | None,
+               params: dict, history: bool = False) -> Any:
+    """Integrate the closed loop; return the records at the samples (and every step).
+
+    ``initial`` (n, 3): every UAV's initial position, at rest; ``reference(t)``
+    gives the reference position and velocity, each (len(t), 3, n), at the
+    step times ``t`` (within ``[t_first, t_last]``); ``sample_index``: the
+    step of every record time ``st``.
+    """
+    h = params["time_step"]
     rng = as_rng(rng)
-    n = wp.shape[0]
+    n = initial.shape[0]
     n_steps = int(sample_index[-1])
     g = GRAVITY
     drag = params["drag_coefficient"] / params["mass"]
@@ -509,7 +557,7 @@ def _fly(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
     b_w = sigma_w * math.sqrt(1.0 - a_w * a_w)
 
     # The state; vectors are (3, n) so that each axis is a contiguous row.
-    p = np.ascontiguousarray(wp[:, 0, :].T)
+    p = np.ascontiguousarray(initial.T)
     v = np.zeros((3, n))
     inner = np.zeros((2, 2 * n))   # rows: angle, rate; columns: roll of every UAV, then pitch
     att = inner[0].reshape(2, n)    # a view: roll, pitch
@@ -539,17 +587,15 @@ def _fly(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
                 hist[name][k] = value
 
     record(0)
-    W = wp.transpose(1, 2, 0).reshape(tp.size, 3 * n)
     f = np.empty((3, n))
     acc = np.empty((3, n))
     work = np.empty((2, 2, n))
     chunk = 256
     for start in range(0, n_steps, chunk):
         stop = min(start + chunk, n_steps)
-        # the reference p_r, v_r at the steps' start times, from the waypoints
-        t = np.minimum(tp[0] + h * np.arange(start, stop), tp[-1])
-        P_ref = (minimum_jerk_basis(tp, t, 0) @ W).reshape(stop - start, 3, n)
-        V_ref = (minimum_jerk_basis(tp, t, 1) @ W).reshape(stop - start, 3, n)
+        # the reference p_r, v_r at the steps' start times
+        t = np.minimum(t_first + h * np.arange(start, stop), t_last)
+        P_ref, V_ref = reference(t)
         gusts = rng.standard_normal((stop - start, 3, n)) if sigma_w > 0 else None
         for j in range(stop - start):
             # outer loop: v_c = sat(v_r + k_p (p_r - p))
@@ -604,7 +650,7 @@ def _fly(waypoints: ArrayLike, time_points: ArrayLike, sample_times: ArrayLike,
         out += noise
         np.maximum(out[..., 2], 0.0, out=out[..., 2])
     if hist is not None:
-        hist["time"] = tp[0] + h * np.arange(n_steps + 1)
+        hist["time"] = t_first + h * np.arange(n_steps + 1)
         return out, hist
     return out
 
@@ -656,6 +702,57 @@ def simulate_flight(waypoints: ArrayLike, time_points: ArrayLike, sample_times: 
     ((1, 41, 3), [10.0, 20.0, 0.0])
     """
     return _fly(waypoints, time_points, sample_times, rng, flight_parameters(**params))
+
+
+def track_path(positions: ArrayLike, times: ArrayLike,
+               rng: int | np.random.Generator | None = 0,
+               sample_times: ArrayLike | None = None, **params: float) -> np.ndarray:
+    """Fly every UAV along a given sampled path and record where it really is.
+
+    The same closed loop as :func:`simulate_flight` (the module notes), with
+    another reference: the straight segments between the path's samples,
+    flown at each segment's velocity (what a waypoint follower is given).
+    Beyond the paper: it shows whether a path that avoidance changed can be
+    flown, and how far the flown path strays from it.
+
+    Parameters
+    ----------
+    positions : array_like, shape (n_uavs, n_samples, 3)
+        The paths to fly, metres; each UAV starts at rest on its first sample.
+    times : array_like, shape (n_samples,)
+        Their sample times, seconds, strictly increasing.
+    rng : int, numpy.random.Generator or None
+        Source of the gusts and the sensor noise (default 0).
+    sample_times : array_like, optional
+        When to record, seconds: whole numbers of ``time_step`` from
+        ``times[0]``, within ``times`` (default: ``times``).
+    **params
+        Flight parameters (:func:`flight_parameters`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_uavs, n_record, 3)
+        Recorded positions, metres (with the sensor noise, as
+        :func:`simulate_flight` records them).
+
+    Examples
+    --------
+    >>> path = np.zeros((1, 21, 3)); path[0, :, 0] = np.arange(21.0)  # 1 m/s east, at 0 m
+    >>> path[0, 1:-1, 2] = 5.0  # a 5 m step up after take-off: too steep to follow
+    >>> q = track_path(path, np.arange(21.0), wind_gust=0, sensor_noise=0)
+    >>> q.shape, bool(q[0, 1, 2] < 2.0)  # it climbs at 2 m/s at most
+    ((1, 21, 3), True)
+    """
+    p = flight_parameters(**params)
+    pos = finite_array(positions, "positions")
+    if pos.ndim != 3 or pos.shape[2] != 3 or pos.shape[1] < 2:
+        raise InputError(f"positions must have shape (n_uavs, n_samples >= 2, 3), got {pos.shape}")
+    t = finite_array(times, "times", ndim=1)
+    if t.size != pos.shape[1] or np.any(np.diff(t) <= 0):
+        raise InputError(f"times must hold {pos.shape[1]} strictly increasing values")
+    st = t if sample_times is None else finite_array(sample_times, "sample_times", ndim=1)
+    _, _, st, index = _check_inputs(pos[:, [0, -1]], t[[0, -1]], st, p["time_step"])
+    return _integrate(pos[:, 0, :], t[0], t[-1], st, index, _polyline_reference(pos, t), rng, p)
 
 
 def simulate_flight_history(waypoints: ArrayLike, time_points: ArrayLike,

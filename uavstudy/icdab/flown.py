@@ -1,0 +1,99 @@
+"""The avoided paths as flown: the closed-loop flight model tracks them (beyond the paper).
+
+A path that avoidance changed is a reference for the autopilot, not a flight.
+:func:`fly_schedule` gives every UAV's avoided path to chapter 1's closed-loop
+multirotor (:func:`uavstudy.data.flight.track_path`: the straight segments
+between samples, each at its velocity) and measures
+
+* the *tracking error*: the distance between where the UAV is recorded and
+  where its path says it should be, at the samples (largest and RMS, per UAV
+  and over the swarm);
+* whether the *separation still holds as flown*: detection in continuous
+  time -- straight flight between the flown positions recorded at the same
+  samples -- within each batch (its UAVs take off together), and over the
+  whole schedule, each batch launched at its delay.
+
+A check of the flown positions at the samples, with straight flight between
+them, is what this measures; the flown path between two samples is smooth, not
+straight, and at the flight model's defaults the recorded positions include its
+2 cm position-sensor noise.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import positive
+from ..data import as_trajectories
+from .batching import Batches
+from .detection import detect_collisions, distance_threshold
+from .schedule import sample_period, verify_schedule
+
+__all__ = ["fly_schedule"]
+
+
+def fly_schedule(data: Any, batches: Batches, delay_s: float | None,
+                 collision_radius: float = 0.5, threshold: float | None = None, *,
+                 rng: Any = 0, times: Any = None, **flight_params: float) -> dict:
+    """Fly the paths of a take-off schedule and check them as flown.
+
+    Parameters
+    ----------
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
+        The paths to fly (after avoidance).
+    batches : Batches or sequence of sequences of int
+        In launch order.
+    delay_s : float or None
+        Delay between consecutive batches, seconds (a whole number of
+        samples); None checks the batches only.
+    collision_radius, threshold : float
+        As :func:`uavstudy.icdab.detect_collisions`.
+    rng : int, numpy.random.Generator or None
+        The gusts and the sensor noise (default 0).
+    times : array_like, optional
+        Sample times of a bare array, seconds.
+    **flight_params
+        Flight parameters (:func:`uavstudy.data.flight.flight_parameters`),
+        e.g. ``wind_gust=0, sensor_noise=0`` for the deterministic loop.
+
+    Returns
+    -------
+    dict
+        ``flown`` (positions as flown, the paths' shape), ``error_max_m`` and
+        ``error_rms_m`` (over every UAV and sample), ``error_max_per_uav_m``
+        (shape (n_uavs,)), ``within_batch_pairs`` (conflicting pairs inside
+        batches, in continuous time between the flown samples),
+        ``within_batch_closest_m`` (their closest approach, or None),
+        ``schedule_pairs`` (the same over the whole schedule at ``delay_s``;
+        None without a delay) and ``checked`` (what was checked, in words).
+    """
+    from ..data.flight import track_path
+
+    swarm = as_trajectories(data, times=times)
+    pos, t = swarm.positions, swarm.times
+    radius = positive(collision_radius, "collision_radius")
+    thr = distance_threshold(radius, threshold)
+    groups = batches.batches if isinstance(batches, Batches) else batches
+    flown = track_path(pos, t, rng, **flight_params)
+    err = np.sqrt(((flown - pos) ** 2).sum(axis=-1))
+    within, closest = 0, np.inf
+    for members in groups:
+        members = np.asarray(members, dtype=np.int64)
+        if members.size > 1:
+            rep = detect_collisions(flown[members], radius, threshold=thr, time_model="linear")
+            within += rep.n_pairs
+            if rep.n_pairs:
+                closest = min(closest, float(rep.closest_distances.min()))
+    sched = None
+    if delay_s is not None:
+        m = delay_s / sample_period(t)
+        sched = verify_schedule(flown, groups, int(round(m)), radius, threshold=thr,
+                                time_model="linear").n_pairs
+    return {"flown": flown, "error_max_m": float(err.max()),
+            "error_rms_m": float(np.sqrt(np.mean(err ** 2))),
+            "error_max_per_uav_m": err.max(axis=1), "within_batch_pairs": int(within),
+            "within_batch_closest_m": None if not np.isfinite(closest) else closest,
+            "schedule_pairs": sched,
+            "checked": "in continuous time, for straight flight between the flown positions "
+                       "recorded at the paths' samples"}
