@@ -78,3 +78,51 @@ def test_cascade_and_sweep_figures(swarm):
                           "paper_largest_batch": [315]}, index=[0.5])
     axes = plot_sweep(table, paper)
     np.testing.assert_array_equal(axes[1].get_lines()[0].get_ydata(), table["n_batches"])
+
+
+def test_the_take_off_animation_plays_offline_and_launches_batch_by_batch(swarm):
+    from uavstudy.icdab.plots import animate_takeoff, offline_jshtml
+
+    r = run_icdab(swarm)
+    m = r.schedule.delay_samples
+    anim = animate_takeoff(r.avoidance.positions, r.batches, m, 0.5, swarm.times, every=m)
+    frames = list(anim.new_frame_seq())
+    assert frames == list(range(0, 201 + (r.batches.n_batches - 1) * m, m))
+    # at the frame of batch b's launch exactly b + 1 batches are in the air or done
+    discs, title = anim._func(m)
+    assert title.get_text().startswith(f"t = {m:.0f} s: 2 of {r.batches.n_batches}")
+    html = offline_jshtml(anim)
+    assert "http" not in html and "anim_takeoff" in html and "data:image/jpeg" in html
+    assert offline_jshtml(anim).count("anim_takeoff") == html.count("anim_takeoff")
+
+
+def test_the_new_figures_draw_their_data(swarm):
+    import pandas as pd
+
+    from uavstudy.icdab.plots import (plot_between_samples, plot_cascade_over_seeds,
+                                      plot_paddings, plot_safe_distance_bands, plot_strategies,
+                                      plot_tracking_errors)
+    from uavstudy.icdab.seeds import distribution, seed_record
+    from uavstudy.icdab.takeoff import STRATEGIES
+    from uavstudy.paper import safe_distance_table
+
+    lin = detect_collisions(swarm, 0.5, time_model="linear")
+    i, j = lin.pairs[np.argmin(lin.closest_distances)]
+    ax = plot_between_samples(swarm, i, j)
+    star = [ln for ln in ax.get_lines() if ln.get_marker() == "*"][0]
+    assert star.get_ydata()[0] == pytest.approx(lin.closest_distances.min())
+    ax = plot_paddings({"triangle": "triangle", "smooth": "smooth"}, 0.5, 0.5,
+                       times=swarm.times)
+    assert max(ax.get_lines()[0].get_ydata()) == pytest.approx(1.5)
+    rows = [{"seed": s, **seed_record({"n_uavs": 40, "safe_distances": [0.5, 1.9]}, s)}
+            for s in range(2)]
+    table = pd.DataFrame(rows)
+    ax = plot_strategies(table, STRATEGIES)
+    assert len(ax.get_yticklabels()) == len(STRATEGIES)
+    dist = distribution(table)
+    axes = plot_safe_distance_bands(dist, safe_distance_table(), [0.5, 1.9])
+    med = axes[1].get_lines()[0].get_ydata()
+    assert med.tolist() == [dist.loc[f"t9/{v:g}/batches/samples", "median"] for v in (0.5, 1.9)]
+    plot_cascade_over_seeds(dist, [0.5, 1.9])
+    ax = plot_tracking_errors({"a": [0.1, 0.3], "b": [1.0]})
+    assert ax.get_lines()[0].get_xdata().tolist()[:2] == [0.1, 0.3]

@@ -29,7 +29,11 @@ def _clock(data: Trajectories, times: Any, n_samples: int) -> tuple[np.ndarray, 
     return np.arange(n_samples, dtype=float), "sample"
 
 __all__ = [
+    "animate_takeoff",
+    "offline_jshtml",
+    "plot_between_samples",
     "plot_cascade",
+    "plot_cascade_over_seeds",
     "plot_collision_samples",
     "plot_collision_spheres",
     "plot_delay_curves",
@@ -37,7 +41,11 @@ __all__ = [
     "plot_manoeuvre",
     "plot_pad_map",
     "plot_padding_array",
+    "plot_paddings",
+    "plot_safe_distance_bands",
+    "plot_strategies",
     "plot_sweep",
+    "plot_tracking_errors",
 ]
 
 
@@ -246,3 +254,264 @@ def plot_sweep(table: Any, paper: Any, axes: Any = None) -> Any:
         ax.set_title(name, fontsize=10)
     axes[0].legend(fontsize=8)
     return axes
+
+
+# --- the figures of the referee-proof chapter (continuous time, take-off time, many swarms)
+def plot_between_samples(data: Trajectories, uav1: int, uav2: int, threshold: float = 1.0,
+                         times: np.ndarray | None = None, half_window: int = 4,
+                         ax: Axes | None = None, per_interval: int = 50) -> Axes:
+    """A pair's distance at the samples and in between, for straight flight between them.
+
+    Centred on the pair's closest approach in continuous time; the straight-flight
+    distance is drawn from ``per_interval`` points on each interval.
+    """
+    from .continuous import segment_closest_approach
+
+    pos = as_positions(data, "data")
+    clock, xlabel = _clock(data, times, pos.shape[1])
+    d = pos[uav2] - pos[uav1]
+    sq, u = segment_closest_approach(d[:-1], d[1:])
+    k = int(np.argmin(sq))
+    lo, hi = max(k - half_window, 0), min(k + half_window + 1, pos.shape[1] - 1)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 3.4))
+    frac = np.linspace(0.0, 1.0, per_interval, endpoint=False)
+    tt, dd = [], []
+    for j in range(lo, hi):
+        seg = d[j][None, :] + frac[:, None] * (d[j + 1] - d[j])[None, :]
+        tt.append(clock[j] + frac * (clock[j + 1] - clock[j]))
+        dd.append(np.sqrt((seg ** 2).sum(axis=1)))
+    ax.plot(np.concatenate(tt), np.concatenate(dd), color="tab:purple",
+            label="straight flight between samples")
+    at = np.arange(lo, hi + 1)
+    ax.plot(clock[at], np.sqrt((d[at] ** 2).sum(axis=1)), "o", color="tab:blue",
+            label="at the samples")
+    t_min = clock[k] + u[k] * (clock[k + 1] - clock[k])
+    ax.plot([t_min], [np.sqrt(sq[k])], "*", ms=12, color="tab:red",
+            label=f"closest: {np.sqrt(sq[k]):.2f} m")
+    ax.axhline(threshold, color="tab:red", ls=":", label=f"threshold {threshold:g} m")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(f"distance, UAV {uav1} to UAV {uav2} (m)")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_paddings(paddings: dict, collision_radius: float, safe_distance: float, *,
+                  k: int = 5, times: np.ndarray | None = None, sample: int | None = None,
+                  ax: Axes | None = None) -> Axes:
+    """The lift of one manoeuvre of each padding (``name -> Padding``), around one collision."""
+    n = 201 if times is None else len(times)
+    w = n // 2 if sample is None else int(sample)
+    clock = np.arange(n, dtype=float) if times is None else np.asarray(times, dtype=float)
+    height = 2.0 * collision_radius + safe_distance
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 3.2))
+    for name, pad in paddings.items():
+        samples, lifts = get_padding(pad).checked_profile(w, n, height=height, k=k,
+                                                          times=times, alignment="centred")
+        full = np.zeros(n)
+        full[samples] = lifts
+        keep = slice(max(w - 40, 0), min(w + 41, n))
+        ax.plot(clock[keep] - clock[w], full[keep], "o-", ms=3, label=name)
+    ax.axhline(height, color="0.5", ls=":", label=f"2R + safe distance = {height:g} m")
+    ax.set_xlabel("time from the collision (s)" if times is not None else "samples from it")
+    ax.set_ylabel("lift (m)")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_strategies(seeds: Any, strategies: dict, measure: str = "takeoff_makespan_s",
+                    seed0: int = 0, ax: Axes | None = None, label: str | None = None) -> Axes:
+    """One take-off measure of every strategy over the swarms: each seed a dot, its median a bar.
+
+    ``seeds`` is the per-seed table (columns ``takeoff/<strategy>/<measure>`` and
+    ``seed``); ``strategies`` maps a strategy's key to its name. Seed 0 is ringed.
+    """
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.5, 3.8))
+    keys = list(strategies)
+    rng = np.random.default_rng(0)  # a fixed jitter
+    for i, key in enumerate(keys):
+        col = f"takeoff/{key}/{measure}"
+        v = np.asarray(seeds[col], dtype=float)
+        ok = np.isfinite(v)
+        y = np.full(v.size, i, dtype=float) + rng.uniform(-0.18, 0.18, v.size)
+        ax.plot(v[ok], y[ok], "o", ms=3.5, alpha=0.6, color="tab:blue")
+        if ok.any():
+            ax.plot([np.median(v[ok])] * 2, [i - 0.3, i + 0.3], color="k", lw=2)
+        at0 = np.asarray(seeds["seed"]) == seed0
+        if np.any(at0 & ok):
+            ax.plot(v[at0 & ok], y[at0 & ok], "o", ms=9, mfc="none", mec="tab:red")
+    ax.set_yticks(range(len(keys)), [strategies[key] for key in keys], fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlabel(label or measure)
+    ax.plot([], [], "o", ms=9, mfc="none", mec="tab:red", label=f"seed {seed0}")
+    ax.plot([], [], color="k", lw=2, label="median")
+    ax.legend(fontsize=8, loc="lower right")
+    return ax
+
+
+def _band(ax: Axes, x, dist: Any, keys: list, label: str, color: str, marker: str = "o") -> None:
+    med = np.array([dist.loc[k, "median"] for k in keys])
+    lo = np.array([dist.loc[k, "p5"] for k in keys])
+    hi = np.array([dist.loc[k, "p95"] for k in keys])
+    ax.fill_between(x, lo, hi, color=color, alpha=0.2)
+    ax.plot(x, med, marker + "-", ms=4, color=color, label=label)
+
+
+def plot_safe_distance_bands(dist: Any, paper: Any, safe_distances: Sequence[float],
+                             axes: Any = None) -> Any:
+    """Table 9 over the swarms: median and 5-95 % band, both time models, beside the paper.
+
+    ``dist`` is :func:`uavstudy.icdab.seeds.distribution` of the per-seed table;
+    ``paper`` the paper's Table 9 (:func:`uavstudy.paper.safe_distance_table`).
+    """
+    from .seeds import key
+
+    if axes is None:
+        _, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+    x = np.asarray(safe_distances, dtype=float)
+    panels = (("pairs_after_avoidance", "paper_collisions", "colliding pairs after avoidance"),
+              ("batches", "paper_batches", "batches"),
+              ("largest", "paper_largest_batch", "UAVs in the largest batch"))
+    for ax, (name, theirs, title) in zip(axes, panels):
+        for tm, color, words in (("samples", "tab:blue", "at the samples"),
+                                 ("linear", "tab:orange", "continuous time")):
+            _band(ax, x, dist, [key("t9", v, name, tm) for v in x], f"ours, {words}", color)
+        ax.plot(paper.index, paper[theirs], "s", color="tab:red", label="paper, Table 9")
+        ax.set_xlabel("safe distance (m)")
+        ax.set_ylabel(title)
+    axes[0].set_yscale("log")
+    axes[0].legend(fontsize=8)
+    return axes
+
+
+def plot_cascade_over_seeds(dist: Any, safe_distances: Sequence[float], axes: Any = None) -> Any:
+    """Knock-on manipulations and the pairs avoidance creates, against the safe distance."""
+    from .seeds import key
+
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(10, 3.4))
+    x = np.asarray(safe_distances, dtype=float)
+    _band(axes[0], x, dist, [key("t9", v, "cascade_manipulations") for v in x],
+          "median, 5-95 % band", "tab:green")
+    axes[0].set_ylabel("manipulations against a new partner")
+    _band(axes[1], x, dist, [key("t9", v, "new_pairs") for v in x], "median, 5-95 % band",
+          "tab:purple")
+    axes[1].set_ylabel("pairs colliding only after avoidance")
+    for ax in axes:
+        ax.set_xlabel("safe distance (m)")
+        ax.legend(fontsize=8)
+    return axes
+
+
+def plot_tracking_errors(errors: dict, ax: Axes | None = None) -> Axes:
+    """The largest tracking error of every UAV, one step curve per case (``name -> per-UAV m``)."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 3.4))
+    for name, err in errors.items():
+        e = np.sort(np.asarray(err, dtype=float))
+        ax.step(e, np.arange(1, e.size + 1) / e.size, where="post", label=name)
+    ax.set_xscale("log")
+    ax.set_xlabel("largest distance from the avoided path, at the samples (m)")
+    ax.set_ylabel("share of UAVs at most that far")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def animate_takeoff(data: Trajectories, batches: Any, delay_samples: int,
+                    collision_radius: float = 0.5, times: np.ndarray | None = None,
+                    every: int = 4, until: float | None = None, box: Sequence[float] | None = None,
+                    figsize: tuple = (4.6, 4.2), dpi: int = 72):
+    """The take-off schedule as an animation: the batches launching, each UAV a 2R-wide disc.
+
+    A top view of the take-off area. Batch ``b`` leaves ``b * delay_samples``
+    samples after the first; a UAV is drawn (a disc of radius ``R``, so two
+    discs touch at ``2R``) from its launch to its landing, coloured by batch,
+    and grey before its launch. ``every`` keeps one frame in so many samples.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``.to_jshtml()`` gives HTML that plays offline.
+    """
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.collections import EllipseCollection
+
+    from .schedule import _batch_index
+
+    pos = as_positions(data, "data")
+    clock, _ = _clock(data, times, pos.shape[1])
+    n, s, _ = pos.shape
+    bidx = _batch_index(batches, n)
+    n_batches = int(bidx.max()) + 1
+    m = int(delay_samples)
+    dt = float(clock[1] - clock[0])
+    total = s + (n_batches - 1) * m
+    last = total if until is None else min(total, int(round(until / dt)) + 1)
+    frames = list(range(0, last, max(1, int(every))))
+    start = pos[:, 0, :2]
+    if box is None:
+        lo, hi = start.min(axis=0) - 3.0, start.max(axis=0) + 3.0
+    else:
+        lo, hi = np.asarray(box[:2], dtype=float), np.asarray(box[2:], dtype=float)
+    colours = plt.get_cmap("tab10")(bidx % 10)
+    fig, ax = plt.subplots(figsize=figsize, dpi=dpi)
+    size = np.full(n, 2.0 * collision_radius)
+    discs = EllipseCollection(size, size, np.zeros(n), units="xy", offsets=start,
+                              offset_transform=ax.transData, facecolors=colours,
+                              edgecolors="none")
+    ax.add_collection(discs)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    title = ax.set_title("", fontsize=9)
+    fig.tight_layout()
+
+    def frame(step: int):
+        local = np.clip(step - bidx * m, 0, s - 1)
+        xy = pos[np.arange(n), local, :2]
+        flying = (step >= bidx * m) & (step - bidx * m < s)
+        face = np.where(flying[:, None], colours, (0.8, 0.8, 0.8, 0.5))
+        discs.set_offsets(xy)
+        discs.set_facecolors(face)
+        launched = min(n_batches, step // m + 1) if m > 0 else n_batches
+        title.set_text(f"t = {step * dt:.0f} s: {launched} of {n_batches} batches launched")
+        return discs, title
+
+    anim = FuncAnimation(fig, frame, frames=frames, blit=False)
+    plt.close(fig)
+    return anim
+
+
+# the player's icons, as text: matplotlib's player loads an icon font from a CDN
+_ICONS = {"fa-fast-backward": "&#x23EE;", "fa-step-backward": "&#x23F4;&#x2223;",
+          "fa-play fa-flip-horizontal": "&#x25C0;", "fa-pause": "&#x23F8;",
+          "fa-play": "&#x25B6;", "fa-step-forward": "&#x2223;&#x23F5;",
+          "fa-fast-forward": "&#x23ED;", "fa-minus": "&#x2212;", "fa-plus": "+"}
+
+
+def offline_jshtml(anim: Any, name: str = "takeoff", **kwargs: Any) -> str:
+    """An animation as HTML that plays offline: JPEG frames, no web font, a fixed element id.
+
+    :meth:`matplotlib.animation.Animation.to_jshtml` links an icon font from a
+    CDN and names its elements with a random id; here the icons are text and
+    the id is ``anim_<name>`` (the same page every run). ``kwargs`` go to
+    ``to_jshtml`` (default ``default_mode='once'``).
+    """
+    import re
+
+    kwargs.setdefault("default_mode", "once")
+    with plt.rc_context({"animation.frame_format": "jpeg"}):
+        html = anim.to_jshtml(**kwargs)
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*"\s*/?>', "", html)
+    for icon, text in _ICONS.items():
+        html = html.replace(f'<i class="fa {icon}"></i>', text)
+    ids = set(re.findall(r"anim([0-9a-f]{32})", html))
+    for uid in ids:
+        html = html.replace(uid, f"_{name}")
+    if "http://" in html or "https://" in html or "fa fa-" in html:
+        raise RuntimeError("the animation's HTML still needs the network")
+    return html
