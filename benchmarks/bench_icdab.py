@@ -7,14 +7,18 @@ under 10 s (with how the cost grows with the number of UAVs); the full modified 
 
 Targets (issue 7): continuous-time detection (``time_model="linear"``, straight flight
 between samples) for 500 UAVs x 201 samples in at most 0.25 s and at most 5x the
-sample-only grid detector measured in the same run; and the search for the smallest
-inter-batch delay that is safe in continuous time, on the default ICDAB batches.
+sample-only grid detector measured in the same run; the search for the smallest
+inter-batch delay that is safe in continuous time, on the default ICDAB batches; the
+take-off table of seven strategies and one swarm's record (``--seeds`` also times the
+twenty swarms of chapter 4 on the local pool); and (``--chapter``) chapter 4 with its 20
+swarms and the strategy table in at most 4 minutes (the whole default ``uavstudy
+reproduce`` must stay under 8).
 
 The baseline is the brute-force reference detector (every pair, every sample) on the
 same 500-UAV swarm, in the same run: the machine is shared and timings are noisy, so
 the ratios are the figures to compare.
 
-Run: ``python benchmarks/bench_icdab.py [--chapter]``.
+Run: ``python benchmarks/bench_icdab.py [--seeds] [--chapter]``.
 """
 from __future__ import annotations
 
@@ -92,6 +96,9 @@ def main():
           f"{full_present / brute:.2f}   target < 2 s: {verdict(full_present < 2)}")
 
     delay_search(swarm)
+    per_swarm(swarm, full)
+    if "--seeds" in sys.argv:
+        twenty_swarms()
 
     if "--chapter" in sys.argv:
         from uavstudy.book import reproduce
@@ -101,8 +108,39 @@ def main():
             reproduce(params={"limit": 10}, out=f"{out}/run", only=["04_icdab_safe_radius"],
                       log=lambda *_: None)
             chapter = time.perf_counter() - started
-        print(f"\nchapter 4 executed (papermill)     {chapter:9.1f} s   {chapter / full:.0f}x full ICDAB   "
-              f"target < 180 s: {verdict(chapter < 180)}")
+        print(f"\nchapter 4 executed (papermill)     {chapter:9.1f} s   {chapter / full:.0f}x full "
+              f"ICDAB   target <= 240 s: {verdict(chapter <= 240)}")
+
+
+def per_swarm(swarm, full):
+    """The take-off table and one swarm's record of chapter 4, against one full ICDAB run."""
+    from uavstudy.icdab.seeds import swarm_record
+    from uavstudy.icdab.takeoff import takeoff_strategies
+
+    table = best_of(lambda: takeoff_strategies(swarm), 2)
+    record = best_of(lambda: swarm_record(swarm), 2)
+    print("\nchapter 4 per swarm (500 UAVs)          seconds   ratio to one full ICDAB")
+    print(f"  take-off table, seven strategies      {table:7.2f}   {table / full:.1f}")
+    print(f"  one swarm's record (icdab_seeds)      {record:7.2f}   {record / full:.1f}   "
+          f"x 20 swarms = {20 * record:.0f} s of CPU")
+
+
+def twenty_swarms():
+    """The sweep of chapter 4: twenty swarms on the local process pool."""
+    import os
+
+    from uavstudy.sweep import run_grid
+
+    started = time.perf_counter()
+    cpu0 = os.times()
+    r = run_grid("icdab_seeds", None, seeds="0:20")
+    wall = time.perf_counter() - started
+    cpu1 = os.times()
+    children = (cpu1.children_user - cpu0.children_user) + (cpu1.children_system
+                                                             - cpu0.children_system)
+    cells = float(r.table["wall_time_s"].sum())
+    print(f"\ntwenty swarms (run_grid, local pool)    {wall:7.1f} s wall, {children:.0f} s CPU "
+          f"in the workers, {cells:.0f} s summed over cells ({cells / wall:.1f} cells at once)")
 
 
 def delay_search(swarm):

@@ -1,4 +1,4 @@
-"""The airborne-only sensitivity case: every check without the fixed take-off and landing samples."""
+"""The airborne-only sensitivity case: every check without the pad samples."""
 import numpy as np
 import pytest
 

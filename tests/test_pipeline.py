@@ -246,8 +246,8 @@ def test_the_default_run_is_safe_in_continuous_time(swarm):
     _check_batches(r)
     # both detections of the input paths; continuous time sees every pair the samples see
     assert r.detection.time_model == "samples" and r.detection_linear.time_model == "linear"
-    assert set(map(tuple, r.detection.pairs.tolist())) <= set(map(tuple,
-                                                                  r.detection_linear.pairs.tolist()))
+    pairs_lin = set(map(tuple, r.detection_linear.pairs.tolist()))
+    assert set(map(tuple, r.detection.pairs.tolist())) <= pairs_lin
     ref = detect_collisions(r.avoidance.positions, 0.5, method="brute", time_model="linear")
     np.testing.assert_array_equal(r.remaining_linear.pairs, ref.pairs)
     # the baseline batches every UAV in a continuous-time conflict

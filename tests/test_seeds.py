@@ -122,3 +122,19 @@ def test_distribution_by_hand():
     assert other["n_seeds"] == int(np.sum(vals <= 10)) and math.isnan(other["paper"])
     with pytest.raises(InputError, match="seed"):
         distribution(t.drop(columns="seed"))
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--seeds", "5:2"], "empty, reversed or negative range"),
+    (["--seeds", "-1:3"], "--seeds"),
+    (["--seeds", "0:2", "--grid", "limit=0"], "limit must be an integer >= 1"),
+])
+def test_the_command_line_refuses_bad_seeds_and_limits(capsys, argv, match):
+    from uavstudy.cli import main
+
+    try:
+        code = main(["sweep", "icdab_seeds", *argv])
+    except SystemExit as exc:  # argparse refuses a value before the command runs
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and err.count("\n") == 1 and match in err

@@ -1,4 +1,4 @@
-"""The smooth padding: its shape, the bound that keeps up to `limit` lifts flyable, and avoidance."""
+"""The smooth padding: its shape, the bound that keeps `limit` lifts flyable, and avoidance."""
 import math
 
 import numpy as np

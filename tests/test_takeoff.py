@@ -1,4 +1,4 @@
-"""Take-off time as the outcome: every strategy's batches and smallest safe delay, checked by hand."""
+"""Take-off time as the outcome: every strategy's batches and smallest safe delay, by hand."""
 import numpy as np
 import pytest
 
@@ -40,7 +40,7 @@ def test_every_strategy_and_column(table):
     assert table.columns.tolist() == list(STRATEGY_COLUMNS)
     assert table.loc["icdab", "strategy"] == STRATEGIES["icdab"]
     assert table["avoidance"].tolist() == [False] * 4 + [True] * 3
-    assert (table.loc[table["avoidance"] == False, "path_increase_total_m"] == 0).all()  # noqa: E712
+    assert (table.loc[~table["avoidance"].astype(bool), "path_increase_total_m"] == 0).all()
     assert (table["n_batches"] >= 1).all()
 
 

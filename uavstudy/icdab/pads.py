@@ -76,7 +76,7 @@ def close_pair_probability(distance: float, side: float) -> float:
 
 
 def expected_pad_pairs(n_uavs: int, distance: float, side: float) -> float:
-    """Expected pairs of ``n_uavs`` uniform pads in a square of side ``side`` closer than ``distance``.
+    """Expected pairs of ``n_uavs`` uniform pads (square of side ``side``) closer than ``distance``.
 
     Examples
     --------

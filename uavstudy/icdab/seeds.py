@@ -98,7 +98,13 @@ SEED_DEFAULTS = {
 
 
 def key(*parts: Any) -> str:
-    """A record key from its parts: ``key('t9', 0.5, 'batches', 'linear')`` -> ``'t9/0.5/batches/linear'``."""
+    """A record key from its parts.
+
+    Examples
+    --------
+    >>> key("t9", 0.5, "batches", "linear")
+    't9/0.5/batches/linear'
+    """
     return "/".join(f"{p:g}" if isinstance(p, float) else str(p) for p in parts)
 
 
@@ -289,7 +295,8 @@ def swarm_record(data: Trajectories, *, collision_radius: float = 0.5,
                 key("standard_airborne", "max_per_uav"): int(std.manipulations.max()),
                 key("standard_airborne", "passes"): int(std.passes),
                 key("standard_airborne", "pairs_left"): std.remaining.n_pairs,
-                key("standard", "unremovable_pairs"): int(tri.avoidance.unremovable_pairs.shape[0])})
+                key("standard", "unremovable_pairs"):
+                    int(tri.avoidance.unremovable_pairs.shape[0])})
 
     # can the avoided paths be flown?
     for name, result in (("triangle", tri), ("smooth", smooth)):
@@ -312,7 +319,7 @@ def _on_pads(report, n_samples: int) -> int:
 
 
 def _expected(meta: dict, name: str, n: int, thr: float, expected) -> float:
-    """The closed-form expectation of close pads in the square of ``meta[name]`` (NaN if unknown)."""
+    """The closed-form expectation of close pads in the square ``meta[name]`` (NaN: unknown)."""
     span = (meta.get("parameters") or {}).get(name, meta.get(name))
     if span is None:
         return math.nan
@@ -387,7 +394,8 @@ def distribution(table: "pd.DataFrame", keys: Sequence[str] | None = None,
             "min": float(ok.min()) if ok.size else math.nan,
             "max": float(ok.max()) if ok.size else math.nan,
             "n_seeds": int(ok.size),
-            "seed0": float(pd.to_numeric(at0[c], errors="coerce").iloc[0]) if len(at0) else math.nan,
+            "seed0": (float(pd.to_numeric(at0[c], errors="coerce").iloc[0]) if len(at0)
+                      else math.nan),
             "paper": math.nan if p is None else float(p),
             "paper_percentile": math.nan if p is None else percentile_of(p, ok),
         }
