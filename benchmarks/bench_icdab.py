@@ -144,25 +144,26 @@ def twenty_swarms():
 
 
 def delay_search(swarm):
-    """The smallest delay safe in continuous time, on the default ICDAB batches."""
-    result = run_icdab(swarm, 0.5, 0.5, verify=False)
+    """The smallest delay safe in continuous time, on the ICDAB batches of both time models."""
+    result = run_icdab(swarm, 0.5, 0.5, verify=False, time_model="samples")
     pos, times = result.avoidance.positions, swarm.times
     rebuilt = icdab_batches(pos, result.batching_list, 0.5, time_model="linear")
     print("\nsmallest safe delay, default ICDAB (500 UAVs)        seconds   delay   checks   "
           "pairs in batches")
-    for label, batches, model in (("today's batches, at the samples", result.batches, "samples"),
-                                  ("today's batches, continuous time", result.batches, "linear"),
-                                  ("batches rebuilt in continuous time", rebuilt, "linear")):
+    for label, batches, model in (("batches at the samples, at the samples", result.batches,
+                                   "samples"),
+                                  ("batches at the samples, continuous time", result.batches,
+                                   "linear"),
+                                  ("batches in continuous time (default)", rebuilt, "linear")):
         res = smallest_safe_delay(pos, batches, times, 0.5, time_model=model)
         secs = best_of(lambda b=batches, m=model: smallest_safe_delay(pos, b, times, 0.5,
                                                                         time_model=m), 3)
         delay = "none" if res.delta is None else f"{res.delta:g} s"
         print(f"  {label:<42} {secs:9.3f}   {delay:>6}   {len(res.checks):6d}   "
               f"{res.within_batch_pairs:6d}")
-    print(f"  rebuilt batches: {rebuilt.n_batches}, largest {rebuilt.largest} "
-          f"(today {result.batches.n_batches}, {result.batches.largest}); "
+    print(f"  batches in continuous time: {rebuilt.n_batches}, largest {rebuilt.largest} "
+          f"(at the samples {result.batches.n_batches}, {result.batches.largest}); "
           f"{len(rebuilt.extra_listed)} UAVs moved off the free batch")
-
 
 if __name__ == "__main__":
     main()
