@@ -326,3 +326,18 @@ def test_a_closed_pipe_ends_quietly(data_file):
     proc = subprocess.run(cmd, shell=True, executable="/bin/bash", capture_output=True,
                           text=True, timeout=120)
     assert proc.stdout == '{"schema_version": 1' and proc.stderr == ""
+
+
+def test_smooth_padding_paths_keep_within_the_flight_limits(capsys, tmp_path, data_file):
+    from uavstudy.icdab.flyability import flyability
+
+    code, out, _ = _run(capsys, "icdab", "--data", data_file, "--padding", "smooth",
+                        "--out-dir", tmp_path, "--json", "--no-verify")
+    assert code == 0 and json.loads(out)["parameters"]["padding"] == "smooth"
+    after = load_trajectories(tmp_path / "trajectories_after_avoidance.npz")
+    assert json.loads(out)["avoidance"]["n_manipulations"] > 0
+    assert flyability(after)["n_unflyable"] == 0
+    code, out, _ = _run(capsys, "icdab", "--data", data_file, "--out-dir", tmp_path, "--json",
+                        "--no-verify")
+    after = load_trajectories(tmp_path / "trajectories_after_avoidance.npz")
+    assert flyability(after)["n_unflyable"] > 0  # the paper's triangle does not

@@ -1,6 +1,9 @@
 """Chapter 4: ICDAB -- collision detection, avoidance and batching (paper section 3.3).
 
-The science imports without matplotlib; the figures are in :mod:`.plots`. The
+The science imports without matplotlib; the figures are in :mod:`.plots`. Beyond the
+paper: :mod:`.takeoff` (take-off time as the outcome), :mod:`.smooth` (a flyable
+padding), :mod:`.flown` (the avoided paths through the flight model) and :mod:`.seeds`
+(every figure of chapter 4 on one swarm, for the sweep over seeds). The
 extension point is :mod:`.strategies`: a padding (the shape of a manoeuvre)
 and a direction (which way it moves), each a small class with one method,
 registered by name with :func:`register_padding` / :func:`register_direction`.
@@ -8,6 +11,7 @@ registered by name with :func:`register_padding` / :func:`register_direction`.
 from .avoidance import AvoidanceResult
 from .avoidance import apply_padding
 from .avoidance import avoid_collisions
+from .avoidance import avoidance_sweep
 from .avoidance import path_lengths
 from .batching import Batches
 from .batching import baseline_batches
@@ -31,6 +35,8 @@ from .schedule import collision_curve
 from .schedule import schedule_positions
 from .schedule import smallest_safe_delay
 from .schedule import verify_schedule
+from .seeds import seed_record
+from .seeds import swarm_record
 from .strategies import AwayFromOther
 from .strategies import Direction
 from .strategies import Padding
@@ -45,6 +51,8 @@ from .strategies import padding_names
 from .strategies import padding_window
 from .strategies import register_direction
 from .strategies import register_padding
+from .takeoff import takeoff_plans
+from .takeoff import takeoff_strategies
 
 __all__ = [
     "AvoidanceResult",
@@ -61,6 +69,7 @@ __all__ = [
     "airborne_mask",
     "apply_padding",
     "avoid_collisions",
+    "avoidance_sweep",
     "baseline_batches",
     "batching_bounds",
     "cascade_example",
@@ -84,7 +93,11 @@ __all__ = [
     "register_padding",
     "run_icdab",
     "schedule_positions",
+    "seed_record",
     "smallest_safe_delay",
     "sweep_safe_distance",
+    "swarm_record",
+    "takeoff_plans",
+    "takeoff_strategies",
     "verify_schedule",
 ]
