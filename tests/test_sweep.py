@@ -146,28 +146,27 @@ def test_icdab_keys_are_read_from_run_icdab(monkeypatch):
     keys = get_task("icdab").defaults()
     sig = inspect.signature(pipeline.run_icdab).parameters
     assert list(keys)[:2] == ["n_uavs", "generator"]
-    # every keyword but the clock (a generated swarm has its own) and private ones
-    public = [k for k in list(sig)[1:] if k != "times" and not k.startswith("_")]
-    assert "times" not in keys and not any(k.startswith("_") for k in keys)
-    assert {k: keys[k] for k in public} == {k: sig[k].default for k in public}
-    assert set(keys) == {"n_uavs", "generator", *public}
+    # every keyword but the data's (times: the swarm has its clock) and private ones
+    expected = {k: p.default for k, p in list(sig.items())[1:]
+                if k != "times" and not k.startswith("_")}
+    assert {k: keys[k] for k in list(keys)[2:]} == expected
 
     real = pipeline.run_icdab
     seen = []
 
-    def run_icdab(data, *args, new_knob: str = "off", other_knob: str = "low", **kwargs):
-        seen.append((new_knob, other_knob))
+    def run_icdab(data, *args, knob_a: str = "off", knob_b: int = 3, **kwargs):
+        seen.append((knob_a, knob_b))
         return real(data, *args, **kwargs)
 
     added = [inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d)
-             for n, d in (("new_knob", "off"), ("other_knob", "low"))]
+             for n, d in (("knob_a", "off"), ("knob_b", 3))]
     run_icdab.__signature__ = inspect.signature(real).replace(
         parameters=[*sig.values(), *added])
     # a parameter added to run_icdab later is a grid key with no change to the runner
     monkeypatch.setattr(pipeline, "run_icdab", run_icdab)
-    r = run_grid("icdab", {**FAST_ICDAB, "new_knob": ["on"]}, seeds=[4], workers=1)
-    assert seen == [("on", "low")] * 2  # the validation probe, then the cell
-    assert r.table.loc[0, "new_knob"] == "on" and r.table.loc[0, "other_knob"] == "low"
+    r = run_grid("icdab", {**FAST_ICDAB, "knob_a": ["on"]}, seeds=[4], workers=1)
+    assert seen == [("on", 3)] * 2  # the validation probe, then the cell
+    assert r.table.loc[0, "knob_a"] == "on" and r.table.loc[0, "knob_b"] == 3
 
 
 def test_icdab_record_is_run_icdab_on_the_seeded_swarm():
@@ -187,6 +186,8 @@ def test_icdab_record_is_run_icdab_on_the_seeded_swarm():
         assert row["n_batches"] == ref.batches.n_batches
         assert row["largest_batch"] == max(len(b) for b in ref.batches.batches)
         assert row["baseline_n_batches"] == ref.baseline.n_batches
+        assert row["n_listed_uavs"] == len(ref.avoidance.batching_list)
+        assert row["n_batched_uavs"] == len(ref.batching_list) >= row["n_listed_uavs"]
         assert row["delay_s"] == ref.schedule.delta
         assert row["safe"] == ref.schedule.safe
         assert row["path_increase_max_m"] == pytest.approx(inc.max(), rel=0, abs=0)
@@ -519,6 +520,36 @@ def test_objects_with_a_config_reach_the_workers_and_are_keyed_by_it(tmp_path):
         run_grid(task, {"fn": [lambda x: x]}, seeds=[0], workers=1)
 
 
+def kind_task(params, seed):
+    return {"kind": type(params["fn"]).__name__}
+
+
+def test_two_classes_with_the_same_settings_are_two_cells(tmp_path):
+    class Plain:
+        def config(self):
+            return {}
+
+    class Named(Plain):
+        name = "named"
+
+    task = Task("kind", kind_task, {"fn": None})
+    first = run_grid(task, {"fn": [Plain()]}, seeds=[0], workers=1, store=tmp_path / "s")
+    other = run_grid(task, {"fn": [Named()]}, seeds=[0], workers=1, store=tmp_path / "s")
+    assert (other.computed, other.reused) == (1, 0)  # not mistaken for the Plain cell
+    assert (first.table.loc[0, "fn"], other.table.loc[0, "fn"]) == ("Plain", "named")
+    assert list(other.table["kind"]) == ["Named"]
+
+
+def test_the_studys_strategy_objects_are_grid_values():
+    from uavstudy.icdab.strategies import AwayFromOther, get_direction
+
+    r = run_grid("icdab", {**FAST_ICDAB, "direction": ["away", AwayFromOther()]}, seeds=[1],
+                 workers=1)
+    assert list(r.table["direction"]) == ["away", "away"] and r.failed == 0
+    assert r.table.loc[0, "n_manipulations"] == r.table.loc[1, "n_manipulations"]
+    assert isinstance(get_direction("away"), AwayFromOther)
+
+
 # --- the result and the command line ----------------------------------------------------------
 def test_result_reads_well_and_its_summary_has_the_issue_keys():
     r = run_grid("icdab", FAST_ICDAB, seeds="0:2", workers=1)
@@ -624,3 +655,15 @@ def test_dask_is_imported_only_when_asked_for():
                          timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+def test_the_json_reference_lists_exactly_the_sweep_keys(tmp_path, capsys):
+    import re
+
+    page = (REPO / "book" / "json_records.md").read_text(encoding="utf-8")
+    section = page.split("## `uavstudy sweep --json`", 1)[1].split("\n## ", 1)[0]
+    documented = set(re.findall(r"^\| `([^`]+)` \|", section, flags=re.M))
+    assert main(["sweep", "icdab", "--seeds", "0", "--grid", "n_uavs=30", "--grid",
+                 "verify=false", "--workers", "1", "--out-dir", str(tmp_path / "s"),
+                 "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)) == documented

@@ -8,7 +8,7 @@ and both let those functions check every parameter before any cell runs.
 ``"icdab"``
     One ICDAB run (paper section 3.3, chapter 4) on a generated swarm: the
     seed is the swarm's. Keys: ``n_uavs``, ``generator`` and every keyword of
-    ``run_icdab`` but ``times`` (a generated swarm carries its own clock).
+    ``run_icdab`` but those of the data (``times``: the swarm has its clock).
 ``"icdab_seeds"``
     Chapter 4's figures on one generated swarm, the seed being the swarm's:
     :func:`uavstudy.icdab.seeds.seed_record`, one flat record with every
@@ -135,11 +135,16 @@ def _swarm_defaults() -> dict:
     return {k: params[k].default for k in _SWARM_KEYS}
 
 
+#: Parameters of run_icdab that describe the data, which the task generates: not grid keys.
+_ICDAB_DATA_PARAMS = ("times",)
+
+
 def _icdab_keys() -> dict:
     from ..icdab.pipeline import run_icdab
 
-    # the clock comes with the generated swarm; private keywords are not parameters
-    skip = {p for p in signature_keys(run_icdab) if p == "times" or p.startswith("_")}
+    # private keywords (another run's shared work) are not parameters either
+    private = {p for p in signature_keys(run_icdab) if p.startswith("_")}
+    skip = set(_ICDAB_DATA_PARAMS) | private
     return {**_swarm_defaults(), **signature_keys(run_icdab, skip=skip)}
 
 
@@ -192,13 +197,16 @@ def icdab_record(result) -> dict:
     Detection (before avoidance, all UAVs taking off together): ``n_pairs``,
     ``n_colliding_uavs``, ``n_events`` and the authors' ``list_count``.
     Avoidance: ``converged``, ``n_manipulations`` (the tracking array's sum),
-    ``n_uavs_manipulated``, ``n_listed`` (UAVs on the batching list that was
-    batched) and ``n_remaining_pairs``. Batching: ``n_batches``,
-    ``largest_batch`` and the standard baseline's ``baseline_n_batches`` and
+    ``n_uavs_manipulated``, ``n_listed_uavs`` (on the avoidance's batching
+    list) and ``n_remaining_pairs``. Batching: ``n_batches``,
+    ``largest_batch``, ``n_batched_uavs`` (the list batched: the avoidance's,
+    plus every UAV still in a collision where avoidance did not converge) and
+    the standard baseline's ``baseline_n_batches`` and
     ``baseline_largest_batch``. Schedule, when verified (else None):
     ``delay_s``, ``takeoff_makespan_s``, ``mission_makespan_s`` and ``safe``
-    (zero collisions over the whole schedule, in the run's ``time_model``). Path-length
-    increase per UAV: ``path_increase_mean_m``, ``path_increase_max_m``.
+    (zero collisions over the whole schedule, in the run's ``time_model``).
+    Path-length increase per UAV: ``path_increase_mean_m``,
+    ``path_increase_max_m``.
 
     (The detection's count of UAVs is ``n_colliding_uavs`` here: ``n_uavs`` is
     the swarm size, a grid key.)
@@ -215,10 +223,11 @@ def icdab_record(result) -> dict:
         "converged": bool(av.converged),
         "n_manipulations": int(av.total_manipulations),
         "n_uavs_manipulated": int(np.count_nonzero(av.manipulations)),
-        "n_listed": len(result.batching_list),
+        "n_listed_uavs": len(result.avoidance.batching_list),
         "n_remaining_pairs": int(av.remaining.n_pairs),
         "n_batches": int(result.batches.n_batches),
         "largest_batch": int(result.batches.largest),
+        "n_batched_uavs": len(result.batching_list),
         "baseline_n_batches": int(result.baseline.n_batches),
         "baseline_largest_batch": int(result.baseline.largest),
         "delay_s": None,
