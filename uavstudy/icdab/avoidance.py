@@ -31,7 +31,11 @@ The rules where the paper is silent (SPEC section 3):
   the 3-D unit vector from UAV2 to UAV1 at the collision sample (straight up
   where the two coincide).
 
-Collisions are checked at the samples (the paper's rule).
+Collisions are checked at the samples (the paper's rule), as the paper's
+avoidance does. Beyond the paper, ``airborne_only=True`` leaves every UAV's
+fixed take-off and landing samples out of those checks (a sensitivity case:
+what avoidance leaves when the pad collisions do not count), and
+``padding="smooth"`` is a lift sized to the flight model's limits.
 """
 from __future__ import annotations
 
@@ -46,9 +50,9 @@ from .._display import SummaryDisplay
 from ..data import TrajectorySet, as_positions, as_trajectories
 from ..data.convert import Trajectories
 from .detection import CollisionReport, _sq, detect_collisions, distance_threshold
-from .strategies import (ALIGNMENTS, AwayFromOther, Direction, Padding, TrianglePadding,
-                         VerticalLift, get_direction, get_padding, padding_array, padding_window,
-                         strategy_record)
+from .strategies import (ALIGNMENTS, AwayFromOther, Direction, Padding, SmoothPadding,
+                         TrianglePadding, VerticalLift, get_direction, get_padding, padding_array,
+                         padding_window, strategy_record)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -61,6 +65,7 @@ __all__ = [
     "apply_padding",
     "avoid_collisions",
     "avoidance_memory",
+    "avoidance_sweep",
     "padding_array",
     "padding_window",
     "path_lengths",
@@ -70,7 +75,7 @@ MODES = ("modified", "standard")
 #: The built-in directions (``uavstudy.icdab.direction_names()`` lists every registered one).
 DIRECTIONS = ("z", "away")
 DEFAULT_BUDGET = 20_000
-_BUILTIN = (TrianglePadding, VerticalLift, AwayFromOther)
+_BUILTIN = (TrianglePadding, SmoothPadding, VerticalLift, AwayFromOther)
 
 
 def apply_padding(positions: np.ndarray, uav: int, other: int, sample: int,
@@ -296,7 +301,8 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
                      k: int = 5, padding: str | Padding = "triangle",
                      direction: str | Direction = "z", alignment: str = "centred",
                      threshold: float | None = None, budget: int = DEFAULT_BUDGET,
-                     max_passes: int = 1000, times: Any = None) -> AvoidanceResult:
+                     max_passes: int = 1000, times: Any = None,
+                     airborne_only: bool = False, _shared: dict | None = None) -> AvoidanceResult:
     """Run the paper's collision avoidance over a swarm.
 
     Paper section 3.3.2 (standard avoidance, and the modified one with a
@@ -317,7 +323,10 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
         Half-width of the padding window, samples (>= 1; authors 5).
     padding : str or Padding
         The shape of a manoeuvre: a registered name (``'triangle'``, the
-        paper's padding array) or an instance (:mod:`.strategies`).
+        paper's padding array; ``'smooth'``, the flyable one of
+        :mod:`.smooth`) or an instance (:mod:`.strategies`). Its
+        :meth:`~.strategies.Padding.prepare` is called once, before the first
+        manipulation, with the paths and the limit (None in standard mode).
     direction : str or Direction
         ``'z'`` (the paper: straight up), ``'away'``, another registered name,
         or an instance.
@@ -330,6 +339,10 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
         Safety cap on sweeps (>= 1).
     times : array_like, shape (n_samples,), optional
         Sample times of a bare array, seconds (a set or a file carries its own).
+    airborne_only : bool
+        Leave every UAV's fixed take-off and landing samples out of every
+        check (:func:`.detection.airborne_mask`): the study's sensitivity case
+        without the pad collisions, beyond the paper.
 
     Returns
     -------
@@ -365,11 +378,21 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
     pos = np.array(positions, dtype=float, copy=True)
     height = 2.0 * radius + safe
     cap = limit if mode == "modified" else None
+    air = bool(airborne_only)
+    pad = pad.prepare(pos, clock, limit=cap, vertical=way.vertical)
 
-    before = detect_collisions(pos, radius, threshold=thr)
+    shared = _shared if _shared is not None else {}
+    before = shared.get("before")
+    if before is None:
+        before = detect_collisions(pos, radius, threshold=thr, airborne_only=air)
     fixed = pad.fixed_samples(s, height=height, k=k, times=clock, alignment=alignment)
     unremovable = _unremovable_pairs(before, fixed)
-    checker = _ZChecker(pos, thr) if way.vertical else _FullChecker(pos, thr)
+    if way.vertical:
+        checker = _ZChecker(pos, thr, air, like=shared.get("checker"))
+    else:
+        checker = _FullChecker(pos, thr, air)
+    if _shared is not None:
+        _shared.update(before=before, checker=checker if way.vertical else None)
 
     counts = np.zeros(n, dtype=np.int64)
     listed = np.zeros(n, dtype=bool)
@@ -415,14 +438,14 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
             converged = True
             break
 
-    remaining = detect_collisions(pos, radius, threshold=thr)
+    remaining = detect_collisions(pos, radius, threshold=thr, airborne_only=air)
     pad_name, pad_config = strategy_record(pad, padding)
     way_name, way_config = strategy_record(way, direction)
     params = {"collision_radius": radius, "safe_distance": safe, "threshold": thr, "mode": mode,
               "limit": limit if mode == "modified" else None, "k": k, "padding": pad_name,
               "padding_config": pad_config, "direction": way_name,
               "direction_config": way_config, "alignment": alignment,
-              "budget": budget if mode == "standard" else None}
+              "budget": budget if mode == "standard" else None, "airborne_only": air}
     pos.setflags(write=False)
     return AvoidanceResult(
         positions=pos, mode=mode, converged=converged, manipulations=counts,
@@ -430,6 +453,46 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
         budget=budget if mode == "standard" else None, budget_exhausted=exhausted,
         log=np.array(log, dtype=np.int64).reshape(-1, 3), unremovable_pairs=unremovable,
         remaining=remaining, parameters=params)
+
+
+def avoidance_sweep(data: Trajectories, safe_distances, collision_radius: float = 0.5,
+                    **kwargs: Any) -> dict:
+    """:func:`avoid_collisions` at every safe distance, sharing what the paths alone fix.
+
+    The detection before avoidance and the horizontally close pairs of the
+    altitude-only checker depend on the paths, not on the safe distance, so
+    they are computed once (the paper's Table 9).
+
+    Parameters
+    ----------
+    data : TrajectorySet, path or array_like (n_uavs, n_samples, 3)
+    safe_distances : sequence of float
+        Metres (each > 0).
+    collision_radius : float
+    **kwargs
+        Every other keyword of :func:`avoid_collisions`.
+
+    Returns
+    -------
+    dict
+        ``{safe_distance: AvoidanceResult}``, in the order given.
+
+    Examples
+    --------
+    >>> p = np.zeros((2, 21, 3)); p[:, :, 2] = 10.0; p[1, :, 1] = 0.6
+    >>> p[:, 0, 2] = p[:, -1, 2] = 0.0
+    >>> runs = avoidance_sweep(p, [0.5, 1.0], limit=10, k=5)
+    >>> [r.parameters["safe_distance"] for r in runs.values()]
+    [0.5, 1.0]
+    """
+    values = [positive(v, "each safe distance") for v in np.atleast_1d(
+        np.asarray(list(safe_distances), dtype=object))]
+    if not values:
+        raise InputError("safe_distances must hold at least one safe distance")
+    positions, clock = _paths(data, kwargs.pop("times", None), False)
+    shared: dict = {}
+    return {v: avoid_collisions(positions, collision_radius, v, times=clock, _shared=shared,
+                                **kwargs) for v in values}
 
 
 def _unremovable_pairs(report: CollisionReport, fixed: np.ndarray) -> np.ndarray:
@@ -444,8 +507,9 @@ def _unremovable_pairs(report: CollisionReport, fixed: np.ndarray) -> np.ndarray
 class _FullChecker:
     """Checks one UAV against all others at every sample (any direction of change)."""
 
-    def __init__(self, pos: np.ndarray, thr: float) -> None:
+    def __init__(self, pos: np.ndarray, thr: float, airborne_only: bool = False) -> None:
         self.pos, self.thr2 = pos, thr * thr
+        self.airborne_only = airborne_only
 
     def suspects(self, listed: np.ndarray) -> Any:
         """UAVs a sweep visits: all, in index order."""
@@ -456,6 +520,8 @@ class _FullChecker:
         hit = _sq(d[..., 0], d[..., 1], d[..., 2]) < self.thr2
         hit[u] = False
         hit[listed] = False
+        if self.airborne_only:
+            hit[:, [0, -1]] = False
         rows = np.flatnonzero(hit.any(axis=1))
         if rows.size == 0:
             return None
@@ -475,13 +541,18 @@ class _ZChecker:
     ``dx*dx + dy*dy + dz*dz``, so the answer is the same as a full check.
     """
 
-    def __init__(self, pos: np.ndarray, thr: float) -> None:
+    def __init__(self, pos: np.ndarray, thr: float, airborne_only: bool = False,
+                 like: "_ZChecker | None" = None) -> None:
         self.pos, self.thr2 = pos, thr * thr
+        if like is not None:  # the same horizontal paths: share what depends on them only
+            self.dxy, self.v, self.smp, self.lo, self.hi = (like.dxy, like.v, like.smp, like.lo,
+                                                            like.hi)
+            return
         n = pos.shape[0]
         flat = pos.copy()
         flat[:, :, 2] = 0.0
         # horizontally close (i, j, s)
-        ev = detect_collisions(flat, 0.5 * thr, threshold=thr).events
+        ev = detect_collisions(flat, 0.5 * thr, threshold=thr, airborne_only=airborne_only).events
         i, j, smp = ev[:, 0], ev[:, 1], ev[:, 2]
         u = np.concatenate([i, j])
         v = np.concatenate([j, i])
