@@ -93,7 +93,5 @@ sphinx:
       - ["py:(class|data|obj|func)", "uavstudy([.][a-z]+)*[.]_.*"]
     # Docstring references to names the API reference does not document (yet). Each is
     # its module's to fix (make the name public, or drop the reference); then delete it here.
-      - ["py:func", "uavstudy[.]data[.]flight[.]simulate_flight"]  # data/swarm.py generate_swarm
-      - ["py:data", "uavstudy[.]data[.]flight[.]FLIGHT_DEFAULTS"]  # data/swarm.py generate_swarm
       - ["py:data", "RESULT_COLUMNS"]                     # prediction/experiments.py run_grid
       - ["py:data", "SWEEP_COLUMNS"]                      # icdab/pipeline.py sweep_safe_distance

@@ -396,11 +396,14 @@ class ApiModule(SphinxDirective):
     module's ``__all__``; ``automodule`` documents its classes and functions, and the
     constants it re-exports (which carry no doc comment there) get an ``autodata`` entry.
     A package's public modules follow, each with the first line of its docstring (and a
-    ``py:module`` target, so that ``:mod:`` references to them resolve).
+    ``py:module`` target, so that ``:mod:`` references to them resolve). A module that
+    has its own ``api-module`` is named in ``:documented:`` (space-separated) and listed
+    without a second target.
     """
 
     required_arguments = 1
     has_content = False
+    option_spec = {"documented": directives.unchanged}
 
     def run(self):
         import importlib
@@ -445,10 +448,10 @@ class ApiModule(SphinxDirective):
         box = nodes.container(classes=["api-module"])
         self.state.nested_parse(StringList(lines, source=name), self.content_offset, box)
         if submodules:
-            box += self.module_list(submodules)
+            box += self.module_list(submodules, set(self.options.get("documented", "").split()))
         return box.children
 
-    def module_list(self, submodules):
+    def module_list(self, submodules, documented=frozenset()):
         """The package's modules, each a ``py:module`` target with its docstring's first line."""
         import importlib
 
@@ -456,8 +459,9 @@ class ApiModule(SphinxDirective):
         items = nodes.bullet_list()
         for sub in submodules:
             target = nodes.container()
-            self.state.nested_parse(StringList([f".. py:module:: {sub}"], source=sub),
-                                    self.content_offset, target)
+            if sub not in documented:
+                self.state.nested_parse(StringList([f".. py:module:: {sub}"], source=sub),
+                                        self.content_offset, target)
             try:
                 doc = (importlib.import_module(sub).__doc__ or "").strip().splitlines()
             except ImportError:

@@ -24,6 +24,13 @@ from .detection import CollisionReport
 from .detection import airborne_mask
 from .detection import detect_collisions
 from .detection import distance_threshold
+from .flown import fly_schedule
+from .flyability import LIMIT_NAMES
+from .flyability import flight_limits
+from .flyability import path_kinematics
+from .pads import close_pair_probability
+from .pads import expected_pad_pairs
+from .pads import pad_pairs
 from .pipeline import ICDABResult
 from .pipeline import batching_bounds
 from .pipeline import cascade_example
@@ -35,6 +42,8 @@ from .schedule import collision_curve
 from .schedule import schedule_positions
 from .schedule import smallest_safe_delay
 from .schedule import verify_schedule
+from .seeds import PAPER_SAFE_DISTANCES
+from .seeds import SEED_DEFAULTS
 from .seeds import seed_record
 from .seeds import swarm_record
 from .strategies import AwayFromOther
@@ -51,6 +60,9 @@ from .strategies import padding_names
 from .strategies import padding_window
 from .strategies import register_direction
 from .strategies import register_padding
+from .takeoff import STRATEGIES
+from .takeoff import STRATEGY_COLUMNS
+from .takeoff import TakeoffPlan
 from .takeoff import takeoff_plans
 from .takeoff import takeoff_strategies
 
@@ -61,9 +73,15 @@ __all__ = [
     "CollisionReport",
     "Direction",
     "ICDABResult",
+    "LIMIT_NAMES",
+    "PAPER_SAFE_DISTANCES",
     "Padding",
+    "SEED_DEFAULTS",
+    "STRATEGIES",
+    "STRATEGY_COLUMNS",
     "ScheduleResult",
     "SmoothPadding",
+    "TakeoffPlan",
     "TrianglePadding",
     "VerticalLift",
     "airborne_mask",
@@ -75,19 +93,25 @@ __all__ = [
     "cascade_example",
     "cascade_manipulations",
     "clique_bound",
+    "close_pair_probability",
     "collision_curve",
     "conflict_graph",
     "detect_collisions",
     "direction_names",
     "distance_threshold",
     "dsatur_batches",
+    "expected_pad_pairs",
+    "flight_limits",
+    "fly_schedule",
     "get_direction",
     "get_padding",
     "greedy_batches",
     "icdab_batches",
+    "pad_pairs",
     "padding_array",
     "padding_names",
     "padding_window",
+    "path_kinematics",
     "path_lengths",
     "register_direction",
     "register_padding",
@@ -95,8 +119,8 @@ __all__ = [
     "schedule_positions",
     "seed_record",
     "smallest_safe_delay",
-    "sweep_safe_distance",
     "swarm_record",
+    "sweep_safe_distance",
     "takeoff_plans",
     "takeoff_strategies",
     "verify_schedule",

@@ -122,7 +122,7 @@ class Padding(ABC):
             limits and the sample period may need longer than ``k``.
         times : numpy.ndarray, shape (n_samples,), or None
             Sample times, seconds (for the sample period). None when the input
-            carries no clock and :attr:`needs_times` is False.
+            carries no clock and ``needs_times`` is False.
         alignment : {'centred', 'as_coded'}
             ``'centred'``: the window is centred on ``sample`` and cut at the
             ends. ``'as_coded'``: the authors' loop (see

@@ -190,7 +190,7 @@ def takeoff_strategies(data: Trajectories, collision_radius: float = 0.5,
         ``n_manipulations``, ``n_uavs_manipulated``, the path-length increase
         ``path_increase_total_m`` and ``path_increase_max_m`` (metres), and
         ``share_unflyable`` (UAVs whose paths break the flight model's limits,
-        :func:`.flyability.flyability`).
+        ``uavstudy.icdab.flyability.flyability``).
 
     Examples
     --------
