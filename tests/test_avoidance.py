@@ -14,7 +14,7 @@ def _dense_swarm(n, seed, start=(10.0, 16.0), dest=(40.0, 46.0)):
 
 
 def _reference(pos, radius, safe, limit, k, direction, alignment, budget=None):
-    """The algorithm of SPEC section 3 written out plainly, with full pairwise checks."""
+    """The algorithm of the Methods page (avoidance) written out plainly, with full pairwise checks."""
     pos = np.array(pos, dtype=float)
     n, s, _ = pos.shape
     thr2 = (2 * radius) ** 2

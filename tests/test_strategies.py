@@ -69,7 +69,7 @@ class DownSlow(Direction):
 
 
 def _reference(pos, radius, safe, limit, k, profile, unit):
-    """Modified avoidance of SPEC section 3 written out plainly, for any profile and unit."""
+    """Modified avoidance of the Methods page written out plainly, for any profile and unit."""
     pos = np.array(pos, dtype=float)
     n, s, _ = pos.shape
     thr2 = (2 * radius) ** 2

@@ -2,7 +2,7 @@ r"""Closed-loop multirotor flight through the swarm's waypoints (``generator="fl
 
 The paper (section 4) says its 500 trajectories come from a UAV simulator built
 with the Simulink UAV Toolbox; the authors' code instead joins the waypoints
-with ``minjerkpolytraj`` (SPEC section 1). This module is the study's analogue
+with ``minjerkpolytraj`` (:ref:`methods-data-dataset`). This module is the study's analogue
 of the text: a reduced-order multirotor guidance model, in the spirit of the
 toolbox's ``multirotor`` model (roll, pitch and thrust commands followed by
 low-order autopilot loops, gravity, wind), flying an autopilot that tracks the
@@ -163,7 +163,7 @@ default routes) bends the map by metres. With the default gusts and noise the
 departure from any deterministic map of the waypoints is the gust-driven error
 (about 0.1 m) and the sensor noise.
 
-Implements the flight-simulation dataset of SPEC section 1 (paper, section 4).
+Implements the flight-simulation dataset (paper, section 4; :ref:`methods-data-flight`).
 """
 from __future__ import annotations
 
@@ -297,7 +297,7 @@ def attitude_loop(frequency: float, damping: float,
     """One step of a roll or pitch loop, exact for a command held over the step.
 
     The loop is :math:`\\ddot\\phi = \\omega^2 (\\phi_c - \\phi) - 2\\zeta\\omega\\dot\\phi`
-    (module docstring; SPEC section 1).
+    (module docstring; :ref:`methods-data-flight`).
 
     Parameters
     ----------
@@ -418,7 +418,7 @@ def thrust_vector_command(force: ArrayLike, max_tilt: float, max_vertical_force:
     The vertical part is clipped to ``[0.1 g, max_vertical_force]``, the
     horizontal part scaled to ``|f_xy| <= f_z tan(max_tilt)``; then
     ``pitch = atan2(f_x, f_z)``, ``roll = atan2(-f_y, hypot(f_x, f_z))``,
-    and the specific thrust ``|f|`` (module docstring; SPEC section 1).
+    and the specific thrust ``|f|`` (module docstring; :ref:`methods-data-flight`).
 
     Parameters
     ----------
@@ -668,7 +668,7 @@ def simulate_flight(waypoints: ArrayLike, time_points: ArrayLike, sample_times: 
                     rng: int | np.random.Generator | None, **params: float) -> np.ndarray:
     """Fly every UAV through its waypoints and record its position at the sample times.
 
-    Implements the ``flight`` generator of SPEC section 1 (the paper's
+    Implements the ``flight`` generator (:ref:`methods-data-flight`; the paper's
     Simulink UAV Toolbox simulator, section 4); the equations are in the
     module docstring.
 

@@ -1,4 +1,4 @@
-"""Pieces shared by both time models of collision detection (SPEC section 3).
+"""Pieces shared by both time models of collision detection (:ref:`methods-icdab-detection`).
 
 * :func:`_sq`: the squared distance, always summed in one order, so that every
   method -- and both time models at the samples -- compute the same bits;

@@ -1,6 +1,6 @@
 """Collision avoidance with a padding array, a tracking array and a batching list.
 
-Paper section 3.3.2; SPEC section 3. For a colliding pair (UAV1, UAV2) at
+Paper section 3.3.2; :ref:`methods-icdab-avoidance`. For a colliding pair (UAV1, UAV2) at
 sample ``w``, UAV1's path is changed by one *manoeuvre*: a padding (by default
 the paper's *padding array*, a triangle that rises linearly from 0 to ``2R +
 safe distance`` over ``w - k .. w`` and falls back to 0 over ``w .. w + k``)
@@ -17,7 +17,7 @@ whole swarm is swept again until a pass changes nothing.
   10). When UAV1 is at the limit UAV2 is changed instead; when both are, both
   go to the *batching list* (two entries) and take no further part.
 
-The rules where the paper is silent (SPEC section 3):
+The rules where the paper is silent (:ref:`methods-icdab-avoidance`):
 
 * UAV1 is the UAV being checked: in a sweep, each UAV in index order; after a
   change, the UAV just changed. Its partner is the lowest-indexed UAV it
@@ -306,7 +306,7 @@ def avoid_collisions(data: Trajectories, collision_radius: float = 0.5,
     """Run the paper's collision avoidance over a swarm.
 
     Paper section 3.3.2 (standard avoidance, and the modified one with a
-    tracking array, a limit and a batching list); SPEC section 3.
+    tracking array, a limit and a batching list); :ref:`methods-icdab-avoidance`.
 
     Parameters
     ----------

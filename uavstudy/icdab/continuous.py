@@ -1,4 +1,4 @@
-"""Conflict detection in continuous time, for straight flight between samples (SPEC section 3).
+"""Conflict detection in continuous time, for straight flight between samples (:ref:`methods-icdab-time-models`).
 
 Beyond the paper, which checks distances at the samples only (section 3.3.1).
 Between consecutive samples ``k`` and ``k + 1`` every UAV flies the straight

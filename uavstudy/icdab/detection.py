@@ -1,4 +1,4 @@
-"""Collision detection with collision spheres (paper section 3.3.1; SPEC section 3).
+"""Collision detection with collision spheres (paper section 3.3.1; :ref:`methods-icdab-detection`).
 
 Every UAV carries a sphere of radius ``R`` (the *collision radius*). Two UAVs
 collide where they come closer than the *distance threshold*, by default
@@ -269,7 +269,7 @@ def airborne_mask(n_uavs: int, n_samples: int) -> np.ndarray:
     """The airborne samples: every sample but each UAV's first and last (its pads).
 
     The first and last samples of a path are its fixed take-off and landing
-    points, which no change of path moves (SPEC section 3). Detection with this
+    points, which no change of path moves (:ref:`methods-icdab-ends`). Detection with this
     mask (``detect_collisions(..., airborne_only=True)``) is the study's
     sensitivity case without the pad collisions, beyond the paper.
 

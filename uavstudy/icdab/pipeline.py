@@ -1,6 +1,6 @@
 """The whole ICDAB -- detect, avoid, batch, verify -- as one call, and the safe-distance sweep.
 
-Paper sections 3.3 and 4.2 (Tables 8 and 9); SPEC section 3. Beyond the
+Paper sections 3.3 and 4.2 (Tables 8 and 9); :ref:`methods-icdab`. Beyond the
 paper, each run also checks its take-off schedule (:mod:`.schedule`) and
 compares the greedy batching with DSatur and the clique bound.
 

@@ -545,7 +545,7 @@ def smallest_safe_delay(positions, batches, times=None, collision_radius: float 
                         _points: tuple | None = None) -> ScheduleResult:
     """The smallest whole-sample delay between batches that makes the schedule collision-free.
 
-    Beyond the paper (SPEC section 3). Safe means that detection over all
+    Beyond the paper (:ref:`methods-icdab-schedule`). Safe means that detection over all
     UAVs of the schedule, in ``time_model``, finds nothing.
 
     Parameters

@@ -8,7 +8,7 @@ A manoeuvre of collision avoidance has two parts, each a small strategy object:
 
 The paper's manoeuvre is the :class:`TrianglePadding` (``"triangle"``) lifted
 straight up by :class:`VerticalLift` (``"z"``); :class:`AwayFromOther`
-(``"away"``) is the study's 3-D option (SPEC section 3), and
+(``"away"``) is the study's 3-D option (:ref:`methods-icdab-avoidance`), and
 :class:`~uavstudy.icdab.smooth.SmoothPadding` (``"smooth"``) its flyable
 padding, sized to the flight model's limits. A padding that depends on the
 swarm or on the manipulation limit sizes itself in :meth:`Padding.prepare`,
@@ -341,7 +341,7 @@ def padding_window(sample: int, n_samples: int, k: int,
         the first and last samples (take-off and landing points) never move.
         ``'as_coded'``: the authors' loop, which starts the array at
         ``max(w - k, first sample)`` and cuts its tail at the last sample (so
-        the landing sample can move). SPEC section 3.
+        the landing sample can move); :ref:`methods-icdab-ends`.
 
     Returns
     -------
@@ -414,7 +414,7 @@ class VerticalLift(Direction):
 class AwayFromOther(Direction):
     """Move UAV1 along the 3-D unit vector from UAV2 to UAV1 at the collision sample.
 
-    Straight up where the two coincide (SPEC section 3, an option beyond the paper).
+    Straight up where the two coincide (:ref:`methods-icdab-avoidance`, an option beyond the paper).
     """
 
     name = "away"
