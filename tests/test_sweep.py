@@ -146,7 +146,9 @@ def test_icdab_keys_are_read_from_run_icdab(monkeypatch):
     keys = get_task("icdab").defaults()
     sig = inspect.signature(pipeline.run_icdab).parameters
     assert list(keys)[:2] == ["n_uavs", "generator"]
-    expected = {k: p.default for k, p in list(sig.items())[1:] if k != "times"}
+    # every keyword but the data's (times: the swarm has its clock) and private ones
+    expected = {k: p.default for k, p in list(sig.items())[1:]
+                if k != "times" and not k.startswith("_")}
     assert {k: keys[k] for k in list(keys)[2:]} == expected
 
     real = pipeline.run_icdab
@@ -302,7 +304,7 @@ def test_a_task_that_raises_is_recorded_and_the_others_go_on(tmp_path, registere
 
 
 @pytest.mark.parametrize("task, grid, seeds, match", [
-    ("nope", None, "0:2", r"unknown task 'nope'; valid: icdab, train"),
+    ("nope", None, "0:2", r"unknown task 'nope'; valid: icdab, train, icdab_seeds"),
     ("icdab", {"safe_radius": [1]}, "0:2", r"unknown key 'safe_radius'.*valid: n_uavs, "
                                           r"generator, collision_radius, safe_distance"),
     ("icdab", {"safe_distance": ["wide"]}, "0:2", r"safe_distance must be a finite number"),
