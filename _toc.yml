@@ -20,6 +20,9 @@ parts:
   - caption: Collision handling
     chapters:
       - file: notebooks/04_icdab_safe_radius
+  - caption: Going further
+    chapters:
+      - file: notebooks/06_extending_the_study
   - caption: Reference
     chapters:
       - file: book/methods
