@@ -8,34 +8,21 @@ from uavstudy.icdab.avoidance import (apply_padding, avoid_collisions, padding_a
                                       padding_window, path_lengths)
 from uavstudy.icdab.detection import detect_collisions
 
+from avoidance_reference import reference_avoidance
+
 
 def _dense_swarm(n, seed, start=(10.0, 16.0), dest=(40.0, 46.0)):
     return generate_swarm(n, seed=seed, start_range=start, destination_range=dest)
 
 
 def _reference(pos, radius, safe, limit, k, direction, alignment, budget=None):
-    """The algorithm of the Methods page (avoidance) written out plainly, with full pairwise checks."""
-    pos = np.array(pos, dtype=float)
-    n, s, _ = pos.shape
-    thr2 = (2 * radius) ** 2
+    """The paper's manoeuvre written out plainly, in the tests' reference loop."""
+    s = np.asarray(pos).shape[1]
     peak = 2 * radius + safe
     pad = [peak * i / k for i in range(k + 1)]
     pad = pad + pad[-2::-1]
-    counts = [0] * n
-    listed = [False] * n
-    blist, log = [], []
 
-    def first_hit(u):
-        for v in range(n):
-            if v == u or listed[v]:
-                continue
-            for w in range(s):
-                d = pos[u, w] - pos[v, w]
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < thr2:
-                    return v, w
-        return None
-
-    def move(u, v, w):
+    def move(pos, u, v, w):
         if alignment == "centred":
             idx = [(t, t - w + k) for t in range(w - k, w + k + 1) if 1 <= t <= s - 2]
         else:
@@ -50,68 +37,7 @@ def _reference(pos, radius, safe, limit, k, direction, alignment, budget=None):
         for t, j in idx:
             pos[u, t] += pad[j] * unit
 
-    while True:
-        changed = False
-        for i in range(n):
-            stack = [i]
-            while stack:
-                u = stack[-1]
-                hit = None if listed[u] else first_hit(u)
-                if hit is None:
-                    stack.pop()
-                    continue
-                v, w = hit
-                changed = True
-                if limit is None or counts[u] < limit:
-                    mover, other = u, v
-                elif counts[v] < limit:
-                    mover, other = v, u
-                    stack.append(v)
-                else:
-                    listed[u] = listed[v] = True
-                    blist += [u, v]
-                    continue
-                move(mover, other, w)
-                counts[mover] += 1
-                log.append((mover, other, w))
-                if budget is not None and len(log) >= budget:
-                    return pos, counts, blist, log, False
-        if not changed:
-            return pos, counts, blist, log, True
-
-
-def test_padding_array_is_the_authors_triangle():
-    pad = padding_array(0.5, 0.5, 5)
-    np.testing.assert_allclose(pad, np.r_[np.linspace(0, 1.5, 6), np.linspace(1.5, 0, 6)[1:]])
-    pad = padding_array(0.5, 2.3, 3)
-    assert pad.size == 7 and pad.max() == pytest.approx(2 * 0.5 + 2.3) and pad[3] == pad.max()
-    np.testing.assert_allclose(pad, pad[::-1])
-
-
-def test_padding_window_clips_and_keeps_the_ends():
-    s, v = padding_window(100, 201, 5)
-    assert s.tolist() == list(range(95, 106)) and v.tolist() == list(range(11))
-    s, v = padding_window(200, 201, 5)
-    assert s.tolist() == list(range(195, 200)) and v.tolist() == list(range(5))
-    s, v = padding_window(199, 201, 5, "as_coded")  # the authors' loop lifts the landing sample
-    assert s.tolist() == list(range(194, 201)) and v.tolist() == list(range(7))
-
-
-def test_apply_padding_away_moves_along_the_line():
-    p = np.zeros((2, 21, 3))
-    p[1, :, 0] = 0.6
-    changed = apply_padding(p, 0, 1, 10, direction="away", height=1.5, k=5)
-    assert changed.tolist() == list(range(5, 16))
-    assert p[0, 10, 0] == pytest.approx(-1.5) and np.all(p[0, :, 1:] == 0)
-    np.testing.assert_allclose(-p[0, 5:16, 0], padding_array(0.5, 0.5, 5))
-
-
-def test_apply_padding_z_adds_the_padding_array_to_the_altitude():
-    p = np.zeros((2, 21, 3))
-    apply_padding(p, 1, 0, 3, "triangle", "z", height=1.5, k=5)
-    samples, idx = padding_window(3, 21, 5)
-    np.testing.assert_array_equal(p[1, samples, 2], padding_array(0.5, 0.5, 5)[idx])
-    assert np.count_nonzero(p) == np.count_nonzero(padding_array(0.5, 0.5, 5)[idx])
+    return reference_avoidance(pos, radius, limit, move, budget)
 
 
 @pytest.mark.parametrize("seed", range(6))

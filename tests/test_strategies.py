@@ -13,6 +13,8 @@ from uavstudy.icdab import (AwayFromOther, Direction, Padding, SmoothPadding, Tr
                             register_padding, run_icdab)
 from uavstudy.icdab import strategies
 
+from avoidance_reference import reference_avoidance
+
 
 @pytest.fixture(autouse=True)
 def _own_registries(monkeypatch):
@@ -69,52 +71,17 @@ class DownSlow(Direction):
 
 
 def _reference(pos, radius, safe, limit, k, profile, unit):
-    """Modified avoidance of the Methods page written out plainly, for any profile and unit."""
-    pos = np.array(pos, dtype=float)
-    n, s, _ = pos.shape
-    thr2 = (2 * radius) ** 2
-    counts, listed, blist, log = [0] * n, [False] * n, [], []
+    """Modified avoidance with any profile and unit, in the tests' reference loop."""
+    s = np.asarray(pos).shape[1]
 
-    def first_hit(u):
-        for v in range(n):
-            if v == u or listed[v]:
-                continue
-            for w in range(s):
-                d = pos[u, w] - pos[v, w]
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < thr2:
-                    return v, w
-        return None
+    def move(pos, mover, other, w):
+        samples, lifts = profile(w, s, height=2 * radius + safe, k=k, times=None,
+                                 alignment="centred")
+        e = unit(pos, mover, other, w)
+        for t, lift in zip(samples, lifts):
+            pos[mover, t] += lift * e
 
-    while True:
-        changed = False
-        for i in range(n):
-            stack = [i]
-            while stack:
-                u = stack[-1]
-                hit = None if listed[u] else first_hit(u)
-                if hit is None:
-                    stack.pop()
-                    continue
-                v, w = hit
-                changed = True
-                if counts[u] < limit:
-                    mover, other = u, v
-                elif counts[v] < limit:
-                    mover, other = v, u
-                    stack.append(v)
-                else:
-                    listed[u] = listed[v] = True
-                    blist += [u, v]
-                    continue
-                samples, lifts = profile(w, s, height=2 * radius + safe, k=k, times=None,
-                                         alignment="centred")
-                e = unit(pos, mover, other, w)
-                for t, lift in zip(samples, lifts):
-                    pos[mover, t] += lift * e
-                counts[mover] += 1
-                log.append((mover, other, w))
-        if not changed:
-            return pos, counts, blist, log
+    return reference_avoidance(pos, radius, limit, move)[:4]
 
 
 # --- the paper's triangle -------------------------------------------------------------------
