@@ -6,11 +6,14 @@ import pytest
 
 from uavstudy import InputError
 from uavstudy.data import AssumptionWarning, generate_swarm
-from uavstudy.icdab import (AwayFromOther, Direction, Padding, TrianglePadding, VerticalLift,
+from uavstudy.icdab import (AwayFromOther, Direction, Padding, SmoothPadding, TrianglePadding,
+                            VerticalLift,
                             avoid_collisions, direction_names, get_direction, get_padding,
                             padding_array, padding_names, padding_window, register_direction,
                             register_padding, run_icdab)
 from uavstudy.icdab import strategies
+
+from avoidance_reference import reference_avoidance
 
 
 @pytest.fixture(autouse=True)
@@ -68,52 +71,17 @@ class DownSlow(Direction):
 
 
 def _reference(pos, radius, safe, limit, k, profile, unit):
-    """Modified avoidance of SPEC section 3 written out plainly, for any profile and unit."""
-    pos = np.array(pos, dtype=float)
-    n, s, _ = pos.shape
-    thr2 = (2 * radius) ** 2
-    counts, listed, blist, log = [0] * n, [False] * n, [], []
+    """Modified avoidance with any profile and unit, in the tests' reference loop."""
+    s = np.asarray(pos).shape[1]
 
-    def first_hit(u):
-        for v in range(n):
-            if v == u or listed[v]:
-                continue
-            for w in range(s):
-                d = pos[u, w] - pos[v, w]
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < thr2:
-                    return v, w
-        return None
+    def move(pos, mover, other, w):
+        samples, lifts = profile(w, s, height=2 * radius + safe, k=k, times=None,
+                                 alignment="centred")
+        e = unit(pos, mover, other, w)
+        for t, lift in zip(samples, lifts):
+            pos[mover, t] += lift * e
 
-    while True:
-        changed = False
-        for i in range(n):
-            stack = [i]
-            while stack:
-                u = stack[-1]
-                hit = None if listed[u] else first_hit(u)
-                if hit is None:
-                    stack.pop()
-                    continue
-                v, w = hit
-                changed = True
-                if counts[u] < limit:
-                    mover, other = u, v
-                elif counts[v] < limit:
-                    mover, other = v, u
-                    stack.append(v)
-                else:
-                    listed[u] = listed[v] = True
-                    blist += [u, v]
-                    continue
-                samples, lifts = profile(w, s, height=2 * radius + safe, k=k, times=None,
-                                         alignment="centred")
-                e = unit(pos, mover, other, w)
-                for t, lift in zip(samples, lifts):
-                    pos[mover, t] += lift * e
-                counts[mover] += 1
-                log.append((mover, other, w))
-        if not changed:
-            return pos, counts, blist, log
+    return reference_avoidance(pos, radius, limit, move)[:4]
 
 
 # --- the paper's triangle -------------------------------------------------------------------
@@ -136,7 +104,8 @@ def test_the_triangle_never_moves_the_fixed_samples(alignment, fixed):
 
 
 def test_builtin_names_and_their_objects():
-    assert padding_names() == ("triangle",)
+    assert padding_names() == ("triangle", "smooth")
+    assert isinstance(get_padding("smooth"), SmoothPadding)
     assert direction_names() == ("z", "away")
     assert isinstance(get_padding("triangle"), TrianglePadding)
     assert isinstance(get_direction("z"), VerticalLift) and get_direction("z").vertical

@@ -1,6 +1,9 @@
 """Chapter 4: ICDAB -- collision detection, avoidance and batching (paper section 3.3).
 
-The science imports without matplotlib; the figures are in :mod:`.plots`. The
+The science imports without matplotlib; the figures are in :mod:`.plots`. Beyond the
+paper: :mod:`.takeoff` (take-off time as the outcome), :mod:`.smooth` (a flyable
+padding), :mod:`.flown` (the avoided paths through the flight model) and :mod:`.seeds`
+(every figure of chapter 4 on one swarm, for the sweep over seeds). The
 extension point is :mod:`.strategies`: a padding (the shape of a manoeuvre)
 and a direction (which way it moves), each a small class with one method,
 registered by name with :func:`register_padding` / :func:`register_direction`.
@@ -8,6 +11,7 @@ registered by name with :func:`register_padding` / :func:`register_direction`.
 from .avoidance import AvoidanceResult
 from .avoidance import apply_padding
 from .avoidance import avoid_collisions
+from .avoidance import avoidance_sweep
 from .avoidance import path_lengths
 from .batching import Batches
 from .batching import baseline_batches
@@ -17,8 +21,16 @@ from .batching import dsatur_batches
 from .batching import greedy_batches
 from .batching import icdab_batches
 from .detection import CollisionReport
+from .detection import airborne_mask
 from .detection import detect_collisions
 from .detection import distance_threshold
+from .flown import fly_schedule
+from .flyability import LIMIT_NAMES
+from .flyability import flight_limits
+from .flyability import path_kinematics
+from .pads import close_pair_probability
+from .pads import expected_pad_pairs
+from .pads import pad_pairs
 from .pipeline import ICDABResult
 from .pipeline import batching_bounds
 from .pipeline import cascade_example
@@ -30,9 +42,14 @@ from .schedule import collision_curve
 from .schedule import schedule_positions
 from .schedule import smallest_safe_delay
 from .schedule import verify_schedule
+from .seeds import PAPER_SAFE_DISTANCES
+from .seeds import SEED_DEFAULTS
+from .seeds import seed_record
+from .seeds import swarm_record
 from .strategies import AwayFromOther
 from .strategies import Direction
 from .strategies import Padding
+from .strategies import SmoothPadding
 from .strategies import TrianglePadding
 from .strategies import VerticalLift
 from .strategies import direction_names
@@ -43,6 +60,11 @@ from .strategies import padding_names
 from .strategies import padding_window
 from .strategies import register_direction
 from .strategies import register_padding
+from .takeoff import STRATEGIES
+from .takeoff import STRATEGY_COLUMNS
+from .takeoff import TakeoffPlan
+from .takeoff import takeoff_plans
+from .takeoff import takeoff_strategies
 
 __all__ = [
     "AvoidanceResult",
@@ -51,36 +73,55 @@ __all__ = [
     "CollisionReport",
     "Direction",
     "ICDABResult",
+    "LIMIT_NAMES",
+    "PAPER_SAFE_DISTANCES",
     "Padding",
+    "SEED_DEFAULTS",
+    "STRATEGIES",
+    "STRATEGY_COLUMNS",
     "ScheduleResult",
+    "SmoothPadding",
+    "TakeoffPlan",
     "TrianglePadding",
     "VerticalLift",
+    "airborne_mask",
     "apply_padding",
     "avoid_collisions",
+    "avoidance_sweep",
     "baseline_batches",
     "batching_bounds",
     "cascade_example",
     "cascade_manipulations",
     "clique_bound",
+    "close_pair_probability",
     "collision_curve",
     "conflict_graph",
     "detect_collisions",
     "direction_names",
     "distance_threshold",
     "dsatur_batches",
+    "expected_pad_pairs",
+    "flight_limits",
+    "fly_schedule",
     "get_direction",
     "get_padding",
     "greedy_batches",
     "icdab_batches",
+    "pad_pairs",
     "padding_array",
     "padding_names",
     "padding_window",
+    "path_kinematics",
     "path_lengths",
     "register_direction",
     "register_padding",
     "run_icdab",
     "schedule_positions",
+    "seed_record",
     "smallest_safe_delay",
+    "swarm_record",
     "sweep_safe_distance",
+    "takeoff_plans",
+    "takeoff_strategies",
     "verify_schedule",
 ]

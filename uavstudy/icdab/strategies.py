@@ -8,7 +8,11 @@ A manoeuvre of collision avoidance has two parts, each a small strategy object:
 
 The paper's manoeuvre is the :class:`TrianglePadding` (``"triangle"``) lifted
 straight up by :class:`VerticalLift` (``"z"``); :class:`AwayFromOther`
-(``"away"``) is the study's 3-D option (SPEC section 3). A new strategy is a
+(``"away"``) is the study's 3-D option (:ref:`methods-icdab-avoidance`), and
+:class:`~uavstudy.icdab.smooth.SmoothPadding` (``"smooth"``) its flyable
+padding, sized to the flight model's limits. A padding that depends on the
+swarm or on the manipulation limit sizes itself in :meth:`Padding.prepare`,
+which avoidance calls once before it starts. A new strategy is a
 subclass that defines one method, made known by name with
 :func:`register_padding` or :func:`register_direction`::
 
@@ -42,6 +46,7 @@ __all__ = [
     "AwayFromOther",
     "Direction",
     "Padding",
+    "SmoothPadding",
     "TrianglePadding",
     "VerticalLift",
     "direction_names",
@@ -117,7 +122,7 @@ class Padding(ABC):
             limits and the sample period may need longer than ``k``.
         times : numpy.ndarray, shape (n_samples,), or None
             Sample times, seconds (for the sample period). None when the input
-            carries no clock and :attr:`needs_times` is False.
+            carries no clock and ``needs_times`` is False.
         alignment : {'centred', 'as_coded'}
             ``'centred'``: the window is centred on ``sample`` and cut at the
             ends. ``'as_coded'``: the authors' loop (see
@@ -139,6 +144,33 @@ class Padding(ABC):
         from its profiles (:meth:`fixed_samples`): a pair colliding there
         cannot be separated by any manoeuvre.
         """
+
+    def prepare(self, positions: np.ndarray, times: np.ndarray | None, *, limit: int | None,
+                vertical: bool = True) -> "Padding":
+        """The padding to use on this swarm (called once by avoidance, before it starts).
+
+        A padding whose shape depends on the swarm or on the manipulation limit
+        (for instance :class:`SmoothPadding`, sized from what the flight
+        model's limits leave to the swarm) returns a sized copy; the default
+        returns ``self`` unchanged.
+
+        Parameters
+        ----------
+        positions : numpy.ndarray, shape (n_uavs, n_samples, 3)
+            The paths before avoidance (read only).
+        times : numpy.ndarray, shape (n_samples,), or None
+            Their sample times, seconds (None when unknown and not needed).
+        limit : int or None
+            Manipulations allowed per UAV (modified avoidance), or None when
+            there is no limit (standard avoidance).
+        vertical : bool
+            The lift direction moves altitudes only.
+
+        Returns
+        -------
+        Padding
+        """
+        return self
 
     def fixed_samples(self, n_samples: int, *, height: float, k: int, times: np.ndarray | None,
                       alignment: str) -> np.ndarray:
@@ -309,7 +341,7 @@ def padding_window(sample: int, n_samples: int, k: int,
         the first and last samples (take-off and landing points) never move.
         ``'as_coded'``: the authors' loop, which starts the array at
         ``max(w - k, first sample)`` and cuts its tail at the last sample (so
-        the landing sample can move). SPEC section 3.
+        the landing sample can move); :ref:`methods-icdab-ends`.
 
     Returns
     -------
@@ -382,7 +414,7 @@ class VerticalLift(Direction):
 class AwayFromOther(Direction):
     """Move UAV1 along the 3-D unit vector from UAV2 to UAV1 at the collision sample.
 
-    Straight up where the two coincide (SPEC section 3, an option beyond the paper).
+    Straight up where the two coincide (:ref:`methods-icdab-avoidance`, an option beyond the paper).
     """
 
     name = "away"
@@ -482,5 +514,9 @@ def strategy_record(strategy: Padding | Direction, given: str | Padding | Direct
 
 
 register_padding("triangle", TrianglePadding())
+# the flyable padding, beyond the paper: its own module, on the interface above
+from .smooth import SmoothPadding  # noqa: E402
+
+register_padding("smooth", SmoothPadding())
 register_direction("z", VerticalLift())
 register_direction("away", AwayFromOther())
