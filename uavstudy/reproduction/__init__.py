@@ -39,6 +39,7 @@ from .prediction_claims import sensitivity_summary
 from .table import LEVELS
 from .table import VERDICT_COLUMNS
 from .table import Claim
+from .table import by_section
 from .table import verdict_counts
 from .table import verdict_markdown
 from .table import verdict_table
@@ -59,6 +60,7 @@ __all__ = [
     "Claim",
     "IcdabEvidence",
     "agrees",
+    "by_section",
     "best_of",
     "clip_floor",
     "comparison_verdict",

@@ -16,6 +16,7 @@ __all__ = [
     "LEVELS",
     "VERDICT_COLUMNS",
     "Claim",
+    "by_section",
     "verdict_counts",
     "verdict_markdown",
     "verdict_table",
@@ -86,6 +87,29 @@ class Claim:
         choice(self.verdict, "verdict", VERDICTS)
         choice(self.alternative_verdict, "alternative_verdict", VERDICTS)
         choice(self.level, "level", LEVELS)
+
+
+_SECTIONS = ("abstract", "1", "2", "3.2", "4", "4.1", "4.2")
+
+
+def by_section(claims) -> list:
+    """The claims in the order of the paper's sections (abstract, 1, 2, 3.2, 4, 4.1, 4.2), the
+    table cells after every claim; the order within a section is kept.
+
+    Examples
+    --------
+    >>> c = [Claim(id=i, section=s, claim="c", kind="property", paper="", ours="",
+    ...            verdict="reproduced", alternative_verdict="reproduced",
+    ...            alternative_reading="", rule="", evidence="")
+    ...      for i, s in (("a", "4.2"), ("b", "abstract, 1"), ("c", "4.1, Table 5"))]
+    >>> [x.id for x in by_section(c)]
+    ['b', 'c', 'a']
+    """
+    def rank(c):
+        head = c.section.split(",")[0].split(" ")[0]
+        return (c.level != "claim", _SECTIONS.index(head) if head in _SECTIONS else 99)
+
+    return sorted(claims, key=rank)
 
 
 def verdict_table(claims) -> pd.DataFrame:
