@@ -22,7 +22,10 @@ The modules, one concept each:
 from .ablation_experiments import ABLATION_PARTS
 from .ablation_experiments import CODED_VARIANTS
 from .ablation_experiments import ablation_parts
+from .ablation_experiments import hyperparameter_settings
 from .ablation_experiments import hyperparameter_sweeps
+from .ablation_experiments import label_sweeps
+from .ablation_experiments import net_input_medians
 from .ablation_experiments import noise_free_flight
 from .activations import ACTIVATIONS
 from .activations import ADAPTOSWELLIGAUSS_VARIANTS
@@ -120,10 +123,13 @@ __all__ = [
     "format_summary",
     "get_activation",
     "hidden_net_inputs",
+    "hyperparameter_settings",
     "hyperparameter_sweeps",
     "jacobian",
+    "label_sweeps",
     "linear_baseline",
     "lm_step",
+    "net_input_medians",
     "nguyen_widrow",
     "noise_free_flight",
     "noise_table",

@@ -2,14 +2,14 @@
 
 * :mod:`~uavstudy.reproduction.policy`: the rules, stated once, before any number;
 * :mod:`~uavstudy.reproduction.table`: the verdict table, its file and its rendering;
-* :mod:`~uavstudy.reproduction.prediction_claims`: the claims of sections 2, 3.2, 4 and 4.1,
+* :mod:`~uavstudy.reproduction.prediction_verdicts`: the claims of sections 2, 3.2, 4 and 4.1,
   from the records of chapters 2 and 3;
-* :mod:`~uavstudy.reproduction.icdab_claims`: the claims of the abstract, section 1 and
+* :mod:`~uavstudy.reproduction.icdab_verdicts`: the claims of the abstract, section 1 and
   section 4.2 (ICDAB).
 """
-from .icdab_claims import IcdabEvidence
-from .icdab_claims import icdab_claims
-from .icdab_claims import icdab_evidence
+from .icdab_verdicts import IcdabEvidence
+from .icdab_verdicts import icdab_claims
+from .icdab_verdicts import icdab_evidence
 from .policy import ACCIDENT_DECADES
 from .policy import KINDS
 from .policy import MAJORITY
@@ -33,9 +33,9 @@ from .policy import smape_verdict
 from .policy import spearman_interval
 from .policy import value_verdict
 from .policy import verdict
-from .prediction_claims import CONCLUSIONS
-from .prediction_claims import prediction_claims
-from .prediction_claims import sensitivity_summary
+from .prediction_verdicts import CONCLUSIONS
+from .prediction_verdicts import prediction_claims
+from .prediction_verdicts import sensitivity_summary
 from .table import LEVELS
 from .table import VERDICT_COLUMNS
 from .table import Claim

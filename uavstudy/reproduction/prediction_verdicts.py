@@ -618,7 +618,7 @@ def prediction_claims(record: pd.DataFrame, swarm, *, ablations: Optional[pd.Dat
     authors : uavstudy.data.TrajectorySet, optional
         The authors' published dataset, for the ``authors_data`` column only.
     net_input_medians : pandas.Series, optional
-        :func:`uavstudy.prediction.ablation_experiments.net_input_medians`.
+        :func:`uavstudy.prediction.net_input_medians`.
 
     Returns
     -------
