@@ -125,6 +125,8 @@ def plot_activations(names: Iterable[str] = PAPER_ACTIVATIONS, x: Any = None,
         ax.axhline(0, color="0.85", lw=0.8, zorder=0)
         ax.set_title(label(name))
         ax.set_xlabel("net input x")
+    for ax in np.atleast_2d(axes)[:, 0]:
+        ax.set_ylabel("f(x), f'(x)")
     for ax in flat[len(names):]:
         ax.set_visible(False)
     flat[0].legend(loc="upper left")
@@ -309,6 +311,8 @@ def plot_functions(activations: Union[Iterable[Any], Mapping[str, Any]], x: Any 
         ax.axhline(0, color="0.85", lw=0.8, zorder=0)
         ax.set_title(labels.get(name, name), fontsize="medium")
         ax.set_xlabel("net input x")
+    for ax in np.atleast_2d(axes)[:, 0]:
+        ax.set_ylabel("f(x), f'(x)")
     np.ravel(axes)[0].legend(loc="upper left")
     return fig
 
@@ -471,7 +475,8 @@ def plot_seed_spread(results: Any, axes: Sequence[str] = ("x", "y", "z"),
         ax.set_xscale("log")
         ax.set_title(f"{axis.upper()}: test MSE of each trained network")
     panels[-1, 0].set_xlabel("test MSE (m$^2$)")
-    panels[0, 0].legend(loc="lower right", fontsize="small", ncol=2)
+    handles, labels = panels[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize="small")
     return fig
 
 
@@ -510,8 +515,9 @@ def plot_stops(results: Any, activations: Optional[Sequence[str]] = None,
                   ha="right")
     ax.set_yscale("log")
     ax.set_ylabel("epochs run")
-    ax.set_title("How each training ended (per activation: X, Y, Z from left to right)")
-    ax.legend(fontsize="small", ncol=2, loc="lower left")
+    ax.set_xlabel("activation (its X, Y and Z trainings from left to right)")
+    ax.set_title("How each training ended: epochs run and the rule that stopped it")
+    fig.legend(loc="outside lower center", ncol=4, fontsize="small")
     return fig
 
 
@@ -570,18 +576,18 @@ def plot_sensitivity(table: Any) -> Any:
 
     names = list(table.index)
     y = np.arange(len(names))
-    fig, (a, b) = plt.subplots(1, 2, figsize=(7.8, 0.5 * len(names) + 1.6), sharey=True,
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7.8, 0.4 * len(names) + 1.5), sharey=True,
                                constrained_layout=True)
     a.plot(table["asg_rank"], y, "o", color="C3")
     a.set_xlim(0.5, 8.5)
     a.set_xticks(range(1, 9))
-    a.set_xlabel("rank of AdaptoSwelliGauss (1 = best of 8)")
+    a.set_xlabel("rank of AdaptoSwelliGauss\n(1 = best of 8)")
     b.errorbar(table["rho"], y, xerr=[table["rho"] - table["rho_low"],
                                       table["rho_high"] - table["rho"]],
                fmt="o", color="C0", capsize=3)
     b.axvline(0, color="0.5", lw=0.8)
     b.set_xlim(-1.05, 1.05)
-    b.set_xlabel("Spearman's rho with the paper's ranking")
+    b.set_xlabel("Spearman's rho with\nthe paper's ranking")
     a.set_yticks(y, names)
     a.invert_yaxis()
     return fig
