@@ -10,7 +10,7 @@ from uavstudy.data import generate_swarm
 
 DOC = Path(__file__).resolve().parents[1] / "book" / "json_records.md"
 # objects whose own keys are data, not part of the record's layout
-LEAVES = {"metadata", "padding_config", "direction_config", "bounds_m"}
+LEAVES = {"metadata", "padding_config", "direction_config", "bounds_m", "activation_config"}
 
 
 def documented() -> dict:
@@ -52,6 +52,11 @@ def records(tmp_path_factory):
         "info": ["info", "--data", str(data)],
         "icdab": ["icdab", "--data", str(data), "--out-dir", str(tmp)],
         "sweep-safe-distance": ["sweep-safe-distance", "--data", str(data), "--values", "0.5,1"],
+        "train": ["train", "--data", str(data), "--axis", "z", "--activation", "tanh",
+                  "--hidden", "3", "--epochs", "3"],
+        "compare": ["compare", "--data", str(data), "--axes", "z", "--activations", "tanh",
+                    "--seeds", "0:2", "--hidden", "3", "--epochs", "3", "--out",
+                    str(tmp / "compare.csv")],
     }
     out = {}
     for name, argv in runs.items():
@@ -65,7 +70,8 @@ def records(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("command", ["generate", "info", "icdab", "sweep-safe-distance"])
+@pytest.mark.parametrize("command", ["generate", "info", "icdab", "sweep-safe-distance",
+                                     "train", "compare"])
 def test_every_key_is_described_and_every_description_is_a_key(records, command):
     doc = documented()[command]
     emitted = set(leaves_of(records[command]))
