@@ -1,22 +1,23 @@
 """Speed of the chapter 2 trainer, as ratios against the dense step measured in the same run.
 
-Targets (issue 3): one 1000-epoch training of 3 -> 15 -> 201 on 350 samples under 1 s on
-one core; the default chapter 2 (8 activations x 3 axes x 5 seeds, both datasets) under
-5 minutes on the 2-core machine.
+Targets: one 1000-epoch training of 3 -> 15 -> 201 on 350 samples under 1 s on one core;
+chapters 2 and 3 at their defaults in at most 3 minutes each and chapter 5 in at most 1
+minute on the 2-core machine (``--chapter``).
 
 Baseline: the dense reference step of Levenberg-Marquardt, the explicit Jacobian J
 (70,350 x 3,276 for 350 samples) and ``solve(J'J + mu I, J'e)``, which is what a
 straightforward trainlm does every epoch. Both are measured on one BLAS thread.
 
-The grid's own cost: run_grid is a list of pure cells, prediction_cell(params, seed);
-its overhead per cell is measured against calling train_axis directly on the same
-cells (short trainings, so that the overhead shows), and the cost of sending one
-cell's parameters (the trajectory set included) to a worker process, by pickling.
+The grid's own cost: run_grid is a list of pure cells, prediction_cell(params, seed), run
+by the grid runner uavstudy.sweep.run_grid (which checks every cell first); its overhead
+per cell is measured against calling train_axis directly on the same cells (short
+trainings, so that the overhead shows), and the cost of sending one cell's parameters
+(the trajectory set included) to a worker process, by pickling.
 
 Run: ``python benchmarks/bench_prediction.py [--dense-samples N] [--chapter]``.
 ``--dense-samples`` measures the dense step on fewer samples (default: all 350; the dense
-step needs about 4 GB then). ``--chapter`` also executes chapter 2 with its defaults into a
-temporary folder (the record is untouched).
+step needs about 4 GB then). ``--chapter`` also executes chapters 2, 3 and 5 with their
+defaults into a temporary folder (the record is untouched).
 """
 from __future__ import annotations
 
@@ -51,7 +52,8 @@ def main(argv=None):
     split = dividerand(500, rng=0)
     net = fitnet(x, t, hidden=15, activation="tanh", train_index=split[0], rng=1)
     tr = split[0]
-    print(f"network 3 -> 15 -> 201 ({net.n_parameters} parameters), tanh, {tr.size} training samples")
+    print(f"network 3 -> 15 -> 201 ({net.n_parameters} parameters), tanh, "
+          f"{tr.size} training samples")
 
     # One 1000-epoch training (no early stop), best of three.
     def training():
@@ -91,9 +93,11 @@ def main(argv=None):
     trials = float(np.mean(np.round(np.log10(rec.mu[1:] / rec.mu[:-1])) + 2))
     print()
     print("                                            seconds    ratio")
-    print(f"dense step: J, J'J, solve (baseline)   {dense_epoch:12.4f}     1.00   (J alone {jac_s * scale:.2f} s)")
+    print(f"dense step: J, J'J, solve (baseline)   {dense_epoch:12.4f}     1.00   "
+          f"(J alone {jac_s * scale:.2f} s)")
     print(f"fast step: normal equations + solve    {step_s:12.6f}   {step_s / dense_epoch:.2e}")
-    print(f"fast training, per epoch               {per_epoch:12.6f}   {per_epoch / dense_epoch:.2e}   "
+    print(f"fast training, per epoch               {per_epoch:12.6f}   "
+          f"{per_epoch / dense_epoch:.2e}   "
           f"({trials:.2f} mu trials per epoch)")
     print(f"fast training, 1000 epochs             {train_s:12.4f}   {train_s / dense_epoch:.2e}   "
           f"target < 1 s: {'met' if train_s < 1 else 'MISSED'}")
@@ -119,23 +123,28 @@ def main(argv=None):
     print(f"train_axis called directly (baseline)  {direct_s:12.4f}     1.00")
     print(f"run_grid, workers=1                    {grid_s:12.4f}     {grid_s / direct_s:.2f}   "
           f"({1e3 * (grid_s - direct_s) / n_cells:+.1f} ms per cell)")
-    print(f"one cell's parameters to a worker      {send_s:12.6f}   {send_s / (direct_s / n_cells):.2e}"
+    print(f"one cell's parameters to a worker      {send_s:12.6f}   "
+          f"{send_s / (direct_s / n_cells):.2e}"
           "   (pickle and unpickle, per cell)")
 
     if args.chapter:
         from uavstudy.book import reproduce
 
         # A custom run happens in a copy of the study, so the authors' dataset is given by its
-        # absolute path (the chapter skips that check where the file is absent).
+        # absolute path (the chapters skip that check where the file is absent).
         authors = ROOT.parent / "shared" / "data" / "authors" / "Data_generate_30_12_24.mat"
+        print()
         with tempfile.TemporaryDirectory() as out:
-            started = time.perf_counter()
-            reproduce(params={"seeds": list(range(5)), "authors_path": str(authors)},
-                      out=f"{out}/run",
-                      only=["02_activation_comparison"], log=lambda *_: None)
-            chapter = time.perf_counter() - started
-        print(f"chapter 2 with its defaults{' (+ authors)' if authors.is_file() else ''}   {chapter:9.1f}   {chapter / train_s:.0f}x one training   "
-              f"target < 300 s: {'met' if chapter < 300 else 'MISSED'}")
+            for name, target in (("02_activation_comparison", 180),
+                                 ("03_adaptoswelligauss_ablations", 180),
+                                 ("05_reproduction_summary", 60)):
+                params = {} if name.startswith("03") else {"authors_path": str(authors)}
+                started = time.perf_counter()
+                reproduce(params=params or None, out_dir=f"{out}/run", only=[name],
+                          log=lambda *_: None)
+                took = time.perf_counter() - started
+                print(f"{name:32s} {took:9.1f} s   {took / train_s:.0f}x one training   "
+                      f"target < {target} s: {'met' if took < target else 'MISSED'}")
 
 
 if __name__ == "__main__":
