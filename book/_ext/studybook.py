@@ -382,6 +382,8 @@ class Findings(SphinxDirective):
         total = sum(counts.get(v, 0) for v in VERDICT_ORDER)
         summary = ", ".join(f"**{counts.get(v, 0)}** {v}" for v in VERDICT_ORDER)
         lines = [f"Of the paper's {total} claims: {summary}.", ""]
+        if headlines and headlines[0].startswith(f"Of the paper's {total} claims"):
+            lines = []  # the record's first headline states the counts itself
         lines += [f"- {text}" for text in headlines]
         self.state.nested_parse(StringList(lines, source=str(path)), self.content_offset, box)
         return [box]
