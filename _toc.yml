@@ -5,6 +5,7 @@ parts:
   - caption: Preamble
     chapters:
       - file: book/run_it_yourself
+      - file: book/teaching
       - file: book/cluster
   - caption: What the study finds
     chapters:
