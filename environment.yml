@@ -27,6 +27,7 @@ dependencies:
   - pytest>=8,<10
   - nbval>=0.11,<0.12
   - scikit-learn>=1.6,<2
+  - pyyaml>=6,<7
   - pip
   - pip:
       # not on conda-forge: MathJax served from the build, and the browser driver

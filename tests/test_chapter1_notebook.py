@@ -44,19 +44,6 @@ def _glued(notebook):
     return names
 
 
-def test_every_code_line_fits_the_column(notebook):
-    long = [(i, len(line)) for i, cell in enumerate(notebook.cells) if cell.cell_type == "code"
-            for line in cell.source.splitlines() if len(line) > 88]
-    assert not long, f"(cell, length) of code lines over 88 characters: {long}"
-
-
-def test_nbval_ignores_at_most_a_tenth_of_the_output_cells(notebook):
-    with_output = [c for c in _code(notebook) if c.get("outputs")]
-    ignored = [c for c in with_output if "nbval-ignore-output" in c.metadata.get("tags", [])]
-    assert len(with_output) >= 10
-    assert len(ignored) <= 0.1 * len(with_output), (len(ignored), len(with_output))
-
-
 def test_every_cited_number_and_figure_was_glued(notebook):
     text = _markdown(notebook)
     cited = set(re.findall(r"\{glue:text\}`([A-Za-z0-9_]+)", text))

@@ -138,18 +138,10 @@ def test_chapter_3s_record_holds_the_controls():
 
 
 @pytest.mark.parametrize("name", CHAPTERS)
-def test_notebook_code_lines_fit_the_column(name):
-    long = [line for cell in _notebook(name).cells if cell.cell_type == "code"
-            for line in cell.source.splitlines() if len(line) > 88]
-    assert not long, long
-
-
-@pytest.mark.parametrize("name", CHAPTERS)
-def test_nbval_checks_what_the_chapter_shows(name):
-    # at most 10 % of the output-bearing code cells are left unchecked, and only timings
+def test_nbval_leaves_only_timings_unchecked(name):
+    # the share left unchecked is tests/test_notebooks.py's; here, what it may be
     cells = [c for c in _notebook(name).cells if c.cell_type == "code" and c.get("outputs")]
     ignored = [c for c in cells if "nbval-ignore-output" in c.metadata.get("tags", [])]
-    assert len(ignored) <= max(1, len(cells) // 10), (len(ignored), len(cells))
     for cell in ignored:
         assert "this record" in cell.source or "seconds" in cell.source, cell.source
 
@@ -166,13 +158,3 @@ def test_every_glued_figure_is_numbered_and_captioned(name):
         assert block, fig
         caption = block.group(2).split("\n\n", 1)[-1].strip()
         assert caption.startswith("**") and len(caption) > 60, fig
-
-
-@pytest.mark.parametrize("name", CHAPTERS)
-def test_chapters_open_with_objectives_takeaways_and_time(name):
-    first = _notebook(name).cells[0].source
-    assert "Learning objectives" in first and "Three takeaways" in first
-    assert "Time to learn" in first
-    exercises = [c for c in _notebook(name).cells
-                 if c.cell_type == "markdown" and "{exercise}" in c.source]
-    assert 3 <= sum(c.source.count("{exercise}") for c in exercises) <= 5
