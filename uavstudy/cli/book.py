@@ -51,10 +51,12 @@ def _reproduce(args) -> int:
         for nb in chosen:
             print(nb.stem)
             rows = parameter_table(nb)
-            width = max((len(f"{r['name']} = {r['default']}") for r in rows), default=0)
+            # align the comments, but not behind one long default (a dict, say)
+            width = min(56, max((len(f"{r['name']} = {r['default']}") for r in rows),
+                                default=0))
             for r in rows:
                 left = f"{r['name']} = {r['default']}"
-                print(f"  {left:<{width}}" + (f"   # {r['help']}" if r["help"] else ""))
+                print(f"  {left:<{width}}   # {r['help']}" if r["help"] else f"  {left}")
         return 0
     params = parse_params(args.param)
     done = reproduce(params=params, out_dir=args.out_dir,
