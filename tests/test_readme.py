@@ -1,0 +1,97 @@
+"""The README says what the record says, and its commands and code run as shown.
+
+The verdict counts of "What the study finds" must be chapter 5's, the test command must be
+the one ``.ci/run`` runs, every ``uavstudy`` line must parse with the command line's own
+parser, and the Python quickstart must run.
+"""
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from uavstudy.cli import build_parser
+from uavstudy.reproduction import verdict_counts
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def _blocks(language):
+    return re.findall(r"```" + language + r"\n(.*?)```", README, flags=re.S)
+
+
+def _commands():
+    """The shell lines of the README's bash blocks, continuations joined, comments cut."""
+    lines = []
+    for block in _blocks("bash"):
+        for line in block.replace("\\\n", " ").splitlines():
+            line = line.split(" #", 1)[0].strip()
+            if line and not line.startswith("#"):
+                lines.append(line)
+    return lines
+
+
+def test_the_findings_give_chapter_5s_verdict_counts():
+    verdicts = pd.read_csv(ROOT / "data" / "results" / "verdicts.csv",
+                           keep_default_na=False)
+    counts = verdict_counts(verdicts)
+    text = " ".join(README.split("## What the study finds", 1)[1].split("##", 1)[0].split())
+    expected = (f"Of the paper's {counts.sum()} claims, {counts['reproduced']} are "
+                f"reproduced, {counts['not reproduced']} are not reproduced and "
+                f"{counts['not determinable']} are not determinable")
+    assert expected in text
+
+
+def test_the_readme_test_command_is_the_one_ci_runs():
+    readme = [c for c in _commands() if "pytest" in c]
+    ci = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()
+          if "pytest" in line and not line.lstrip().startswith("#")]
+    assert readme == ci == ["jupyter-book build . -W -n --keep-going && python -m pytest"]
+
+
+def test_every_uavstudy_command_in_the_readme_parses():
+    parser = build_parser()
+    commands = [part.strip() for line in _commands() for part in line.split("&&")
+                if part.strip().startswith("uavstudy ")]
+    assert len(commands) >= 8
+    for command in commands:
+        try:
+            parser.parse_args(shlex.split(command)[1:])
+        except SystemExit as exc:  # argparse's way of refusing
+            pytest.fail(f"the README's {command!r} does not parse ({exc.code})")
+
+
+@pytest.mark.slow
+def test_the_python_quickstart_runs(tmp_path):
+    (code,) = _blocks("python")
+    assert len(code.strip().splitlines()) <= 16
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, text=True,
+                          capture_output=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    printed = done.stdout.splitlines()
+    assert printed[0].startswith("ICDABResult(n_uavs=100,")
+    assert [line.split(",")[1] for line in printed[1:]] == [" activation=tanh",
+                                                           " activation=softplus"]
+
+
+def test_environment_yml_lists_every_dependency_of_the_package():
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    wanted = list(project["dependencies"])
+    for extra in ("book", "test", "cluster"):
+        wanted += project["optional-dependencies"][extra]
+    env = yaml.safe_load((ROOT / "environment.yml").read_text())["dependencies"]
+    listed = [d for d in env if isinstance(d, str)]
+    listed += [d for d in env if isinstance(d, dict) for d in d["pip"]]
+
+    def name(spec):
+        return re.split(r"[<>=!\[ ]", spec, maxsplit=1)[0].lower().replace("_", "-")
+
+    have = {name(d) for d in listed} | {"dask"}  # conda's dask + distributed = dask[distributed]
+    missing = sorted({name(d) for d in wanted} - have)
+    assert not missing, f"in pyproject.toml but not in environment.yml: {missing}"
