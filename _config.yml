@@ -91,7 +91,3 @@ sphinx:
       - ["py:(class|data|obj)", "ArrayLike|NDArray"]
     # Private helpers (a leading underscore) are not part of the reference.
       - ["py:(class|data|obj|func)", "uavstudy([.][a-z]+)*[.]_.*"]
-    # Docstring references to names the API reference does not document (yet). Each is
-    # its module's to fix (make the name public, or drop the reference); then delete it here.
-      - ["py:data", "RESULT_COLUMNS"]                     # prediction/experiments.py run_grid
-      - ["py:data", "SWEEP_COLUMNS"]                      # icdab/pipeline.py sweep_safe_distance

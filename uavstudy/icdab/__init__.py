@@ -31,6 +31,7 @@ from .flyability import path_kinematics
 from .pads import close_pair_probability
 from .pads import expected_pad_pairs
 from .pads import pad_pairs
+from .pipeline import SWEEP_COLUMNS
 from .pipeline import ICDABResult
 from .pipeline import batching_bounds
 from .pipeline import cascade_example
@@ -79,6 +80,7 @@ __all__ = [
     "SEED_DEFAULTS",
     "STRATEGIES",
     "STRATEGY_COLUMNS",
+    "SWEEP_COLUMNS",
     "ScheduleResult",
     "SmoothPadding",
     "TakeoffPlan",

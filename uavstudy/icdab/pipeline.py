@@ -608,7 +608,7 @@ def sweep_safe_distance(data: Trajectories, values: Iterable[float],
     -------
     pandas.DataFrame
         Indexed by ``safe_distance_m``, one row per value, the columns of
-        :data:`SWEEP_COLUMNS` (the values of :meth:`ICDABResult.record`):
+        :data:`~uavstudy.icdab.SWEEP_COLUMNS` (the values of :meth:`ICDABResult.record`):
         pairs, UAVs and events left after avoidance at the samples, pairs and
         UAVs left in continuous time, listed UAVs, UAVs added to the list in
         continuous time, batches, largest batch, manipulations, pairs created

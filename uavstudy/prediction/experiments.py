@@ -789,7 +789,7 @@ def run_grid(trajectories: Trajectories, *, axes: Iterable[str] = AXES,
     Returns
     -------
     pandas.DataFrame
-        Columns :data:`RESULT_COLUMNS` (:data:`NOISE_COLUMNS` with noise or a
+        Columns :data:`~uavstudy.prediction.RESULT_COLUMNS` (:data:`NOISE_COLUMNS` with noise or a
         reference), one row per (axis, noise, activation, seed, split), in
         the order of the arguments, the baseline last; ``seconds`` is each
         cell's wall time.
