@@ -224,6 +224,18 @@ def test_the_markdown_table_keeps_every_text_whole():
     assert "{ref}`ch2-ranking`" in row and "**reproduced**" in row
 
 
+def test_the_verdicts_column_sets_both_readings_in_one_cell_and_a_class_wraps_it():
+    table = verdict_table([Claim(id="1-1", section="1", claim="c", kind="property", paper="p",
+                                 ours="o", verdict="reproduced",
+                                 alternative_verdict="not reproduced", alternative_reading="r",
+                                 rule="rule", evidence="e", evidence_ref="ch2-ranking")])
+    md = verdict_markdown(table, columns=("id", "verdicts"))
+    assert md.splitlines() == ["| id | verdict (second reading) |", "|---|---|",
+                               "| 1-1 | **reproduced** (not reproduced) |"]
+    wrapped = verdict_markdown(table, columns=("id", "verdicts"), css_class="narrow")
+    assert wrapped.splitlines() == ["```{container} narrow", "", *md.splitlines(), "```"]
+
+
 def test_decades_and_refusals():
     assert decades(1e-6, 1e-9) == pytest.approx(3.0)
     assert math.isclose(decades(2.0, 2.0), 0.0)

@@ -156,13 +156,16 @@ def _cell(text) -> str:
     return " ".join(str(text).split()).replace("|", "\\|")
 
 
-def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours", "verdict",
-                                                   "alternative_verdict", "evidence_ref"),
-                     headers=None) -> str:
+def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours", "verdicts",
+                                                   "evidence_ref"),
+                     headers=None, css_class: str | None = None) -> str:
     """A MyST pipe table of the rows, every text in full; ``evidence_ref`` becomes a link.
 
     An ``evidence_ref`` of the form ``doc:PATH`` links a document (a chapter),
-    any other a label (a section).
+    any other a label (a section). The column ``verdicts`` is the verdict with
+    the second reading's beside it, in one cell (one column fewer to fit the
+    page). With ``css_class`` the table is wrapped in a ``{container}`` of
+    that class, which the book's stylesheet sets in a smaller type.
 
     Examples
     --------
@@ -173,6 +176,7 @@ def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours
     | 1 | a \\| b | {ref}`methods` |
     """
     names = {"alternative_verdict": "second reading", "evidence_ref": "evidence",
+             "verdicts": "verdict (second reading)",
              "alternative_reading": "what the second reading changes",
              "authors_data": "the authors' dataset"}
     headers = list(headers) if headers is not None else [names.get(c, c) for c in columns]
@@ -180,6 +184,9 @@ def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours
     for _, row in table.iterrows():
         cells = []
         for c in columns:
+            if c == "verdicts":
+                cells.append(f"**{row['verdict']}** ({row['alternative_verdict']})")
+                continue
             v = row[c]
             if c == "evidence_ref":
                 cells.append(_link(v))
@@ -188,4 +195,6 @@ def verdict_markdown(table: pd.DataFrame, columns=("id", "claim", "paper", "ours
             else:
                 cells.append(_cell(v))
         lines.append("| " + " | ".join(cells) + " |")
+    if css_class:
+        lines = [f"```{{container}} {css_class}", "", *lines, "```"]
     return "\n".join(lines)
