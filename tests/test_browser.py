@@ -38,16 +38,6 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
 VIEWPORT = {"width": 1280, "height": 900}
 SKIPPED_DIRS = {"_static", "_sources", "_images", "jupyter_execute", "_downloads"}
 
-#: Checks the current chapters are known to fail, with the issue whose chapter work fixes
-#: them. A check fails outright if any other page fails it; known pages alone give xfail.
-KNOWN_CHAPTER_FAILURES = {
-    "fit": {
-        "notebooks/": "issue 10, 'Plumbing out of the way' and 'Tables that fit': the chapters' "
-                      "code lines over 88 characters and their wide tables (per-chapter work, "
-                      "after the ICDAB and verdict issues rewrite chapters 2-5)",
-    },
-}
-
 PAGE_CHECKS = r"""
 async () => {
   if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
@@ -233,7 +223,7 @@ def visits(html_dir):
 
 
 def _report(visits, check: str, offenders: dict[str, list[str]]) -> None:
-    """Fail with every offender in one message; xfail if only known chapter pages offend."""
+    """Fail with every offender in one message."""
     offenders = {page: items for page, items in offenders.items() if items}
     if not offenders:
         return
@@ -241,12 +231,6 @@ def _report(visits, check: str, offenders: dict[str, list[str]]) -> None:
     for page, items in sorted(offenders.items()):
         lines += [f"  {page}: {item}" for item in items]
     message = "\n".join(lines)
-    known = KNOWN_CHAPTER_FAILURES.get(check, {})
-    reasons = {reason for page in offenders for prefix, reason in known.items()
-               if page.startswith(prefix)}
-    if known and all(any(page.startswith(p) for p in known) for page in offenders):
-        pytest.xfail("known chapter content, fixed by " + "; ".join(sorted(reasons))
-                     + "\n" + message)
     pytest.fail(message, pytrace=False)
 
 
