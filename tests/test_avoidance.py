@@ -4,8 +4,7 @@ import pytest
 
 from uavstudy import InputError
 from uavstudy.data import generate_swarm
-from uavstudy.icdab.avoidance import (apply_padding, avoid_collisions, padding_array,
-                                      padding_window, path_lengths)
+from uavstudy.icdab.avoidance import avoid_collisions, path_lengths
 from uavstudy.icdab.detection import detect_collisions
 
 from avoidance_reference import reference_avoidance

@@ -18,7 +18,6 @@ Screenshots of the front page and of each chapter go to ``_build/screenshots/``.
 from __future__ import annotations
 
 import functools
-import os
 import re
 import shutil
 import threading
@@ -29,8 +28,6 @@ from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import pytest
-
-from uavstudy.book import built_html
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                   "--no-first-run", "--disable-background-networking",
@@ -117,17 +114,6 @@ async () => {
 class _QuietHandler(SimpleHTTPRequestHandler):
     def log_message(self, *args):  # the test reports what matters
         pass
-
-
-@pytest.fixture(scope="module")
-def html_dir() -> Path:
-    html = built_html()
-    if html is None:
-        message = "the book is not built: run jupyter-book build . -W -n --keep-going first"
-        if os.environ.get("CI"):
-            pytest.fail(message)
-        pytest.skip(message)
-    return html
 
 
 def _chromium() -> str:

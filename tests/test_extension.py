@@ -12,7 +12,6 @@ from uavstudy.data import generate_swarm
 from uavstudy.prediction import (Activation, activation_from_config, activation_names, fitnet,
                                  get_activation, prediction_problem, register_activation,
                                  run_grid, train_axis)
-from uavstudy.prediction import activations as registry
 from uavstudy.prediction.shape import derivative_error
 
 
@@ -45,17 +44,6 @@ class WrongSlope(Activation):
 
     def derivative(self, x):
         return np.sin(x)  # should be cos
-
-
-@pytest.fixture
-def clean_registry():
-    """The registry as it was: a test's registrations do not leak into the next."""
-    saved = dict(registry._REGISTRY), dict(registry._CLASSES)
-    yield
-    registry._REGISTRY.clear()
-    registry._REGISTRY.update(saved[0])
-    registry._CLASSES.clear()
-    registry._CLASSES.update(saved[1])
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,6 @@ from uavstudy import InputError
 from uavstudy.data import generate_swarm
 from uavstudy.prediction import (Activation, Network, fitnet, get_activation, prediction_problem,
                                  register_activation, train_axis)
-from uavstudy.prediction import activations as registry
 from uavstudy.prediction.network_file import FORMAT_VERSION
 
 
@@ -28,16 +27,6 @@ class ScaledSoftsign(Activation):
 @pytest.fixture(scope="module")
 def swarm():
     return generate_swarm(40, seed=2)
-
-
-@pytest.fixture
-def clean_registry():
-    saved = dict(registry._REGISTRY), dict(registry._CLASSES)
-    yield
-    registry._REGISTRY.clear()
-    registry._REGISTRY.update(saved[0])
-    registry._CLASSES.clear()
-    registry._CLASSES.update(saved[1])
 
 
 @pytest.mark.parametrize("axis, activation", [("x", "tanh"), ("z", "maxout"),

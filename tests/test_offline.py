@@ -8,14 +8,8 @@ may point anywhere.
 """
 from __future__ import annotations
 
-import os
 import re
 from html.parser import HTMLParser
-from pathlib import Path
-
-import pytest
-
-from uavstudy.book import built_html
 
 REMOTE = re.compile(r"^\s*(?:[a-zA-Z][a-zA-Z0-9+.-]*:)?//")
 CSS_URL = re.compile(r"""url\(\s*(['"]?)([^'")]+)\1\s*\)|@import\s+(['"])([^'"]+)\3""")
@@ -124,17 +118,6 @@ def test_css_scanner():
 
 
 # --- the built book ----------------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def html_dir() -> Path:
-    html = built_html()
-    if html is None:
-        message = "the book is not built: run jupyter-book build . -W -n --keep-going first"
-        if os.environ.get("CI"):
-            pytest.fail(message)
-        pytest.skip(message)
-    return html
-
 
 def test_no_page_or_stylesheet_loads_from_another_host(html_dir):
     problems = []

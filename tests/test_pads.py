@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from uavstudy import InputError
-from uavstudy.data import generate_swarm, load_trajectories
+from uavstudy.data import generate_swarm
 from uavstudy.icdab.detection import detect_collisions
 from uavstudy.icdab.pads import close_pair_probability, expected_pad_pairs, pad_pairs
 

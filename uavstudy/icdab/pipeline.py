@@ -35,8 +35,7 @@ from .batching import (Batches, baseline_batches, clique_bound, conflict_graph, 
                        icdab_batches)
 from .detection import TIME_MODELS, CollisionReport, detect_collisions, distance_threshold
 from .schedule import GROUND_RULES, ScheduleResult, close_points, smallest_safe_delay
-from .strategies import (ALIGNMENTS, Direction, Padding, get_direction, get_padding,
-                         strategy_record)
+from .strategies import ALIGNMENTS, Direction, Padding, get_direction, get_padding
 
 if TYPE_CHECKING:
     import pandas as pd

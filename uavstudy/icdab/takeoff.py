@@ -47,7 +47,7 @@ from ..data.convert import Trajectories
 from .avoidance import path_lengths
 from .batching import (Batches, baseline_batches, conflict_graph, dsatur_batches,
                        greedy_batches)
-from .detection import TIME_MODELS, detect_collisions, distance_threshold
+from .detection import TIME_MODELS, distance_threshold
 from .schedule import GROUND_RULES, close_points, smallest_safe_delay
 
 if TYPE_CHECKING:

@@ -8,7 +8,7 @@ result: the paper's values come from :mod:`uavstudy.paper`.
 """
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Optional
 
 import numpy as np
 import pandas as pd
@@ -92,7 +92,7 @@ def _table1(rows, flight) -> Claim:
         fl = {a: float(seed_matrix(flight, a, nets).median().min()) for a in "xyz"}
         lin_fl = [float(np.median(_values(flight, a, "linear", "mse"))) for a in "xyz"]
         alt = verdict(all(v <= ceiling for v in fl.values()))
-        alt_text = (f"on the flight data (gusts, sensor noise) the best network per axis: "
+        alt_text = ("on the flight data (gusts, sensor noise) the best network per axis: "
                     + ", ".join(f"{a.upper()} {stable_number(v)}" for a, v in fl.items())
                     + f" m², the linear map {stable_number(min(lin_fl))} to "
                       f"{stable_number(max(lin_fl))}: the order of the earlier work")
