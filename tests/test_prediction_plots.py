@@ -61,3 +61,16 @@ def test_every_panel_names_its_quantity_and_unit(grid):
     y[:, -1] = 1e-12
     fig = plots.plot_smape_terms(np.arange(201.0), y, y + 1e-6)
     assert "(%)" in fig.axes[0].get_ylabel() and "(s)" in fig.axes[0].get_xlabel()
+
+
+def test_the_sensitivity_figure_draws_an_interval_that_misses_its_point():
+    # rho of the medians may lie outside the bootstrap interval (a rerun on 200 UAVs did)
+    import pandas as pd
+
+    table = pd.DataFrame({"asg_rank": [8, 7], "rho": [0.40, -0.1], "rho_low": [-0.2, -0.5],
+                          "rho_high": [0.30, 0.6]}, index=["default", "hidden 10"])
+    fig = plots.plot_sensitivity(table)
+    segments = fig.axes[1].collections[0].get_segments()
+    assert [tuple(seg[:, 0]) for seg in segments] == [(-0.2, 0.30), (-0.5, 0.6)]
+    assert list(fig.axes[1].lines[0].get_xdata()) == [0.40, -0.1]
+    _check(fig)

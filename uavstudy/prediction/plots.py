@@ -582,9 +582,9 @@ def plot_sensitivity(table: Any) -> Any:
     a.set_xlim(0.5, 8.5)
     a.set_xticks(range(1, 9))
     a.set_xlabel("rank of AdaptoSwelliGauss\n(1 = best of 8)")
-    b.errorbar(table["rho"], y, xerr=[table["rho"] - table["rho_low"],
-                                      table["rho_high"] - table["rho"]],
-               fmt="o", color="C0", capsize=3)
+    # the interval as drawn: a bootstrap interval need not contain the medians' rho
+    b.hlines(y, table["rho_low"], table["rho_high"], color="C0")
+    b.plot(table["rho"], y, "o", color="C0")
     b.axvline(0, color="0.5", lw=0.8)
     b.set_xlim(-1.05, 1.05)
     b.set_xlabel("Spearman's rho with\nthe paper's ranking")
