@@ -192,6 +192,26 @@ def test_custom_run_goes_elsewhere_and_default_run_is_in_place(tmp_path, capfd):
 
 
 @pytest.mark.slow
+def test_a_rerun_with_other_parameters_turns_the_record_checks_off(tmp_path):
+    path = _tiny_study(tmp_path, body="print('checks', check_record)")
+    nb = nbformat.read(path, as_version=4)
+    nb.cells[1].source += "\ncheck_record = True  # assert what the text says"
+    nbformat.write(nb, path)
+    reproduce(root=tmp_path, log=_quiet)
+    assert "checks True" in _printed(path)
+    same = reproduce(params={"x": 1}, out_dir=tmp_path / "same", root=tmp_path, log=_quiet)
+    assert "checks True" in _printed(same[0])  # a parameter at its default is no change
+    other = tmp_path / "other"
+    done = reproduce(params={"x": 3}, out_dir=other, root=tmp_path, log=_quiet)
+    assert "checks False" in _printed(done[0])
+    again = reproduce(out_dir=other, root=tmp_path, log=_quiet)  # the folder differs still
+    assert "checks False" in _printed(again[0])
+    forced = reproduce(params={"x": 3, "check_record": True}, out_dir=tmp_path / "forced",
+                       root=tmp_path, log=_quiet)
+    assert "checks True" in _printed(forced[0])
+
+
+@pytest.mark.slow
 def test_execution_is_recorded_in_the_notebook(tmp_path):
     path = _tiny_study(tmp_path)
     reproduce(root=tmp_path, log=_quiet)

@@ -18,6 +18,7 @@ PARAMETERS = {
     "sensor_noise": 0.02, "data_path": "../data/swarm_minjerk.npz",
     "flight_path": "../data/swarm_flight.npz",
     "authors_path": "../../shared/data/authors/Data_generate_30_12_24.mat",
+    "check_record": True,
 }
 
 

@@ -71,6 +71,17 @@ def test_one_parameters_cell_of_plain_assignments(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_a_chapter_that_asserts_can_turn_its_record_checks_off(path):
+    # a rerun on other data must not fail on what the stored text says of the record
+    from uavstudy.book import RECORD_CHECKS, declared_parameters
+
+    code = "\n".join(c.source for c in _code(_read(path)))
+    if re.search(r"^\s*assert ", code, re.M):
+        assert declared_parameters(path).get(RECORD_CHECKS) == "True"
+        assert f"if {RECORD_CHECKS}" in code or f"{RECORD_CHECKS} and" in code
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_the_record_has_no_error_and_was_executed_in_order(path):
     code = _code(_read(path))
     errors = [i for i, c in enumerate(code) for o in c.get("outputs", [])

@@ -35,13 +35,17 @@ from ._checks import InputError
 __all__ = ["project_root", "chapter_notebooks", "parse_params", "declared_parameters",
            "parameter_table", "select_chapters", "reproduce", "build_book", "built_html",
            "execution_environment", "git_state", "data_digests", "write_findings",
-           "RECORD_KEY", "RERUN_FILE"]
+           "RECORD_KEY", "RERUN_FILE", "RECORD_CHECKS"]
 
 KERNEL = "python3"
 #: Metadata key of the execution record in every executed notebook.
 RECORD_KEY = "uavstudy"
 #: The file that marks a rerun folder and lists what was rerun.
 RERUN_FILE = "rerun.json"
+#: The chapter parameter that asserts what the stored text says of the record's numbers.
+#: A rerun whose parameters differ from the record's passes it as False to every chapter
+#: that declares it (unless given), for other data need not bear out that text.
+RECORD_CHECKS = "check_record"
 #: What a rerun folder copies from the study besides its notebooks and data.
 BOOK_FILES = ("_config.yml", "_toc.yml", "book")
 #: The verdicts the findings record counts (uavstudy.reproduction.VERDICTS).
@@ -322,6 +326,10 @@ def reproduce(params: dict | None = None, out_dir=None, only=None, root=None, lo
         Parameter overrides. Each must be declared by at least one chosen
         notebook; a notebook receives the ones it declares. With overrides the
         run happens in a rerun folder (``out_dir``, default ``reruns/<UTC time>``).
+        When an override differs from its default, here or in an earlier run
+        into the same folder, every chapter that declares :data:`RECORD_CHECKS`
+        runs with it False (unless it is given): the assertions that guard the
+        stored text hold for the record's inputs only.
     out_dir : path, optional
         A rerun folder: new, empty, or one an earlier rerun made (it is reused:
         its other chapters and data are kept). Without ``params`` the chosen
@@ -371,6 +379,12 @@ def reproduce(params: dict | None = None, out_dir=None, only=None, root=None, lo
     else:
         work = root / "notebooks"
 
+    # Does this run, or an earlier one into the same folder, differ from the record?
+    differs = any(k in declared[nb] and _literal(declared[nb][k]) != v
+                  for nb in notebooks for k, v in params.items())
+    if rerun is not None:
+        differs = differs or any(c.get("parameters") for c in rerun["chapters"].values())
+
     state = git_state(root)
     environment = execution_environment()
     done = []
@@ -382,6 +396,8 @@ def reproduce(params: dict | None = None, out_dir=None, only=None, root=None, lo
             run_params = dict(mine)
             if rerun is not None:
                 run_params = {**_outside_paths(declared[nb], root), **mine}
+            if differs and RECORD_CHECKS in declared[nb] and RECORD_CHECKS not in params:
+                run_params[RECORD_CHECKS] = False
             target = work / nb.name
             tmp = work / f".{nb.stem}.running.ipynb"
             shown = ", ".join(f"{k}={v!r}" for k, v in mine.items())
