@@ -31,8 +31,8 @@ from .flyability import path_kinematics
 from .pads import close_pair_probability
 from .pads import expected_pad_pairs
 from .pads import pad_pairs
-from .pipeline import SWEEP_COLUMNS
 from .pipeline import ICDABResult
+from .pipeline import SWEEP_COLUMNS
 from .pipeline import batching_bounds
 from .pipeline import cascade_example
 from .pipeline import cascade_manipulations
