@@ -471,11 +471,15 @@ def test_an_interrupted_sweep_computes_only_the_missing_cells(tmp_path):
         if done == 3:
             raise KeyboardInterrupt
 
+    before = set(mp.active_children())  # other tests' processes are not this pool's
     with pytest.raises(KeyboardInterrupt):
         run_grid("icdab", FAST_ICDAB, seeds="0:8", workers=2, store=store,
                  progress=stop_after_three)
     assert len(cell_files(store)) == 3
-    assert not mp.active_children()  # the pool's processes were ended
+    deadline = time.monotonic() + 10  # the pool's processes were ended (and reaped)
+    while set(mp.active_children()) - before and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not set(mp.active_children()) - before
     resumed = run_grid("icdab", FAST_ICDAB, seeds="0:8", workers=2, store=store)
     assert (resumed.computed, resumed.reused) == (5, 3)
     fresh = run_grid("icdab", FAST_ICDAB, seeds="0:8", workers=1)

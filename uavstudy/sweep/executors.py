@@ -261,6 +261,9 @@ def _close_pool(pool, kill: bool) -> None:
         for p in processes:
             with contextlib.suppress(Exception):
                 p.join(5)
+                if p.is_alive():  # SIGTERM not obeyed within 5 s
+                    p.kill()
+                    p.join(5)
     pool.shutdown(wait=True, cancel_futures=True)
 
 
