@@ -89,18 +89,10 @@ def plot_activations(names: Iterable[str] = PAPER_ACTIVATIONS, x: Any = None,
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
     x = np.linspace(-4.0, 4.0, 801) if x is None else np.asarray(x, dtype=float)
     names = list(names)
-    if axes is None:
-        cols = 3
-        rows = -(-len(names) // cols)
-        fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.3 * rows), squeeze=False,
-                                 constrained_layout=True)
-    else:
-        fig = np.ravel(axes)[0].figure
-    flat = np.ravel(axes)
+    fig, grid = _panels(len(names), 3, 2.3, axes)
+    flat = grid.ravel()
     for ax, name in zip(flat, names):
         act = get_activation(name)
         if name == "maxout":
@@ -125,10 +117,8 @@ def plot_activations(names: Iterable[str] = PAPER_ACTIVATIONS, x: Any = None,
         ax.axhline(0, color="0.85", lw=0.8, zorder=0)
         ax.set_title(label(name))
         ax.set_xlabel("net input x")
-    for ax in np.atleast_2d(axes)[:, 0]:
+    for ax in grid[:, 0]:
         ax.set_ylabel("f(x), f'(x)")
-    for ax in flat[len(names):]:
-        ax.set_visible(False)
     flat[0].legend(loc="upper left")
     return fig
 
@@ -249,6 +239,26 @@ def plot_metric_comparison(summary: Any, metric: str = "mse", ax: Any = None,
 
 
 # --- chapter 3 ------------------------------------------------------------------------------------
+def _panels(n: int, cols: int, row_height: float, axes: Any = None, **subplot_kw: Any):
+    """A grid of ``n`` panels at the book's width, at most ``cols`` a row, spares hidden.
+
+    With ``axes`` given, those are the panels (a figure of the caller's).
+    Returns the figure and the axes as a 2-D array (rows by columns).
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        cols = max(1, min(cols, n))
+        fig, axes = plt.subplots(-(-n // cols), cols, figsize=(7.8, row_height * -(-n // cols)),
+                                 squeeze=False, constrained_layout=True, **subplot_kw)
+    else:
+        fig = np.ravel(axes)[0].figure
+    grid = np.atleast_2d(np.asarray(axes, dtype=object))
+    for ax in grid.ravel()[n:]:
+        ax.set_visible(False)
+    return fig, grid
+
+
 def _named(activations: Union[Iterable[Any], Mapping[str, Any]]) -> dict:
     if isinstance(activations, Mapping):
         return {k: get_activation(v) for k, v in activations.items()}
@@ -283,21 +293,11 @@ def plot_functions(activations: Union[Iterable[Any], Mapping[str, Any]], x: Any 
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
     x = np.linspace(-4.0, 4.0, 1601) if x is None else np.asarray(x, dtype=float)
     acts = _named(activations)
     labels = labels or {}
-    if axes is None:
-        cols = min(3, len(acts))
-        rows = -(-len(acts) // cols)
-        fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.5 * rows), squeeze=False,
-                                 constrained_layout=True, sharey=True)
-    else:
-        fig = np.ravel(axes)[0].figure
-    for ax in np.ravel(axes)[len(acts):]:
-        ax.set_visible(False)
-    for ax, (name, f) in zip(np.ravel(axes), acts.items()):
+    fig, grid = _panels(len(acts), 3, 2.5, axes, sharey=True)
+    for ax, (name, f) in zip(grid.ravel(), acts.items()):
         alpha = getattr(f, "alpha", None)
         _plot_branches(ax, f, x, alpha, color="C0", label="f(x)")
         yd = f.derivative(x)
@@ -311,9 +311,9 @@ def plot_functions(activations: Union[Iterable[Any], Mapping[str, Any]], x: Any 
         ax.axhline(0, color="0.85", lw=0.8, zorder=0)
         ax.set_title(labels.get(name, name), fontsize="medium")
         ax.set_xlabel("net input x")
-    for ax in np.atleast_2d(axes)[:, 0]:
+    for ax in grid[:, 0]:
         ax.set_ylabel("f(x), f'(x)")
-    np.ravel(axes)[0].legend(loc="upper left")
+    grid[0, 0].legend(loc="upper left")
     return fig
 
 
@@ -334,19 +334,9 @@ def plot_sweeps(summary: Any, paper: Mapping[str, float] = ACTIVATION_HYPERPARAM
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
     parameters = list(dict.fromkeys(summary.index.get_level_values("parameter")))
-    if axes is None:
-        cols = min(2, len(parameters))
-        rows = -(-len(parameters) // cols)
-        fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.9 * rows), squeeze=False,
-                                 constrained_layout=True, sharey=True)
-    else:
-        fig = np.ravel(axes)[0].figure
-    for ax in np.ravel(axes)[len(parameters):]:
-        ax.set_visible(False)
-    for ax, p in zip(np.ravel(axes), parameters):
+    fig, grid = _panels(len(parameters), 2, 2.9, axes, sharey=True)
+    for ax, p in zip(grid.ravel(), parameters):
         s = summary.xs(p, level="parameter").sort_index()
         v = s.index.to_numpy(dtype=float)
         med = s[f"{metric}_median"].to_numpy()
@@ -635,17 +625,10 @@ def plot_jump_zoom(activations: Mapping[str, Any], at: float, half_width: float 
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
     acts = _named(activations)
-    cols = min(3, len(acts))
-    rows = -(-len(acts) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(7.8, 2.6 * rows), squeeze=False,
-                             constrained_layout=True)
+    fig, grid = _panels(len(acts), 3, 2.6)
     x = np.linspace(at - half_width, at + half_width, 2001)
-    for ax in np.ravel(axes)[len(acts):]:
-        ax.set_visible(False)
-    for ax, (name, f) in zip(np.ravel(axes), acts.items()):
+    for ax, (name, f) in zip(grid.ravel(), acts.items()):
         _plot_branches(ax, f, x, at, color="C0")
         left, right = float(f(np.array([at]))[0]), float(f(np.array([np.nextafter(at, 1)]))[0])
         ax.plot([at], [left], "o", color="C0", ms=5)
@@ -654,5 +637,5 @@ def plot_jump_zoom(activations: Mapping[str, Any], at: float, half_width: float 
         ax.set_title(f"{(labels or {}).get(name, name)}\njump {right - left:+.4f}",
                      fontsize="medium")
         ax.set_xlabel("net input x")
-    np.ravel(axes)[0].set_ylabel("f(x)")
+    grid[0, 0].set_ylabel("f(x)")
     return fig
