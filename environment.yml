@@ -11,6 +11,7 @@ dependencies:
   - tqdm>=4.66,<5
   - networkx>=3.2,<4
   - threadpoolctl>=3.1,<4
+  - numba>=0.63,<1
   - dask>=2024.8,<2027
   - distributed>=2024.8,<2027
   - bokeh>=3.1,<4

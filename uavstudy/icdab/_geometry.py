@@ -55,21 +55,31 @@ def _cell_pairs(group, coords, cells, chunk: int = 4_000_000):
     blocks : iterator of (numpy.ndarray, numpy.ndarray)
         Candidate pairs ``(a, b)``, positions in ``order``, unordered.
     """
+    key, offsets = _grid_keys(group, coords, cells)
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    cells_, starts, counts = np.unique(key, return_index=True, return_counts=True)
+    return order, _blocks(key, cells_, starts, counts, offsets, chunk)
+
+
+def _grid_keys(group, coords, cells):
+    """Each point's cell key (its group first), and the key offsets of half its neighbours.
+
+    Arguments as :func:`_cell_pairs`. Every cell has one empty cell of margin
+    on every side, so a neighbour's key never wraps into another row.
+    """
     key = group.astype(np.int64)
     sizes = []
     for x, cell in zip(coords, cells):
         c = np.floor(x / cell).astype(np.int64)
-        c -= c.min() - 1  # one empty cell of margin on every side: neighbour keys never wrap
+        c -= c.min() - 1
         size = int(c.max()) + 2
         key = key * size + c
         sizes.append(size)
     strides = [int(np.prod(sizes[k + 1:], dtype=np.int64)) for k in range(len(sizes))]
-    order = np.argsort(key, kind="stable")
-    key = key[order]
-    cells_, starts, counts = np.unique(key, return_index=True, return_counts=True)
     offsets = [sum(o * st for o, st in zip(off, strides))
                for off in _half_neighbours(len(sizes))]
-    return order, _blocks(key, cells_, starts, counts, offsets, chunk)
+    return key, np.asarray(offsets, dtype=np.int64)
 
 
 def _blocks(key, cells, starts, counts, offsets, chunk):

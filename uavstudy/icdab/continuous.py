@@ -43,7 +43,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._geometry import _cell_pairs, _sq
+from ._cells import cell_runs, linear_cell_events
+from ._geometry import _grid_keys, _sq
 
 __all__ = ["segment_closest_approach"]
 
@@ -170,30 +171,14 @@ def _linear_grid(pos, thr, act):
         return _empty()
     *ends, half = cols
     mid = [0.5 * (ends[c] + ends[c + 3]) for c in range(3)]
-    order, blocks = _cell_pairs(step, mid, [c[step] for c in cell_of])
-    uav, step, half = uav[order], step[order], half[order]
-    mx, my, mz = (np.ascontiguousarray(m[order]) for m in mid)
-    x0, y0, z0, x1, y1, z1 = (np.ascontiguousarray(e[order]) for e in ends)
-    thr2 = thr * thr
-    out, sqs, us = [], [], []
-    for a, b in blocks:
-        # midpoints in 3-D: closer than thr + (L_a + L_b) / 2, with the same hair of margin
-        reach = (thr + half[a] + half[b]) * (1.0 + 1e-9) + 1e-12 * scale
-        near = _sq(mx[b] - mx[a], my[b] - my[a], mz[b] - mz[a]) < reach * reach
-        a, b = a[near], b[near]
-        sq, u = _closest(x0[b] - x0[a], y0[b] - y0[a], z0[b] - z0[a],
-                         x1[b] - x1[a], y1[b] - y1[a], z1[b] - z1[a])
-        hit = sq < thr2
-        if hit.any():
-            ha, hb = a[hit], b[hit]
-            i = np.minimum(uav[ha], uav[hb])
-            j = np.maximum(uav[ha], uav[hb])
-            out.append(np.column_stack([i, j, step[ha]]))
-            sqs.append(sq[hit])
-            us.append(u[hit])
-    if not out:
-        return _empty()
-    return np.concatenate(out), np.concatenate(sqs), np.concatenate(us)
+    key, offsets = _grid_keys(step, mid, [c[step] for c in cell_of])
+    order = np.argsort(key)  # within a cell the order is free: the events are sorted later
+    cells, starts, counts = cell_runs(key[order])
+    ev, sq, u = linear_cell_events(
+        cells, starts, counts, offsets, *(np.ascontiguousarray(m[order]) for m in mid),
+        np.ascontiguousarray(half[order]), *(np.ascontiguousarray(e[order]) for e in ends),
+        uav[order], step[order], float(thr), scale)
+    return ev, sq, u
 
 
 def _instant_events(pos, thr, act, sample_check):
