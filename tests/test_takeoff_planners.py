@@ -110,6 +110,25 @@ def test_earliest_launch_matches_a_scan_of_the_clock():
         assert got == min(free)
 
 
+def test_the_compiled_placement_is_the_sorted_sweep_to_the_bit():
+    from uavstudy.takeoff._placement import place
+
+    rng = np.random.default_rng(5)
+    for trial in range(400):
+        k = int(rng.integers(1, 30))
+        launch = np.round(rng.uniform(0, 10, k + 1), 1)  # ties and touching intervals
+        lo = np.round(rng.uniform(-6, 4, k), 1)
+        hi = lo + np.round(rng.uniform(0.1, 4, k), 1)
+        placed = rng.random(k + 1) < 0.7
+        indptr = np.array([0, k, k], dtype=np.int64)  # UAV 0 against UAVs 1..k
+        other = np.arange(1, k + 1, dtype=np.int64)
+        got = place(indptr, other, lo, hi, 0, launch, placed, 0.0)
+        mask = placed[other]
+        ends = launch[other] + hi
+        want = earliest_launch(launch[other][mask] + lo[mask], ends[mask], 0.0)
+        assert got == want, trial
+
+
 def test_squeaky_wheel_and_ejection_never_make_it_worse(crowded):
     shifts = forbidden_shifts(crowded.positions, crowded.times, np.full(40, 200.0), 1.0)
     order = np.arange(40)

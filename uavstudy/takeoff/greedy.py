@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import InputError, as_rng, positive_int
+from ._placement import compact, greedy, place
 from .shifts import ForbiddenShifts
 
 __all__ = [
@@ -44,14 +45,21 @@ __all__ = [
 
 
 class _Rows:
-    """Each UAV's forbidden intervals as lists, for fast placement one UAV at a time."""
+    """Each UAV's forbidden intervals in compressed rows, for placement one UAV at a time."""
 
     def __init__(self, shifts: ForbiddenShifts):
-        indptr, other, lo, hi = shifts.by_uav()
+        self.indptr, self.v, self.lo, self.hi = shifts.by_uav()
         self.n = shifts.n_uavs
-        self.other = [other[indptr[u]:indptr[u + 1]] for u in range(self.n)]
-        self.lo = [lo[indptr[u]:indptr[u + 1]] for u in range(self.n)]
-        self.hi = [hi[indptr[u]:indptr[u + 1]] for u in range(self.n)]
+
+    @property
+    def csr(self) -> tuple:
+        """``(indptr, other, lo, hi)``, the arguments of the compiled loops."""
+        return self.indptr, self.v, self.lo, self.hi
+
+    def of(self, u: int):
+        """UAV ``u``'s other UAVs and intervals."""
+        sl = slice(self.indptr[u], self.indptr[u + 1])
+        return self.v[sl], self.lo[sl], self.hi[sl]
 
 
 def earliest_launch(starts: np.ndarray, ends: np.ndarray, t_min: float = 0.0) -> float:
@@ -83,16 +91,16 @@ def _earliest(starts: np.ndarray, ends: np.ndarray, keep: np.ndarray, t_min: flo
 
 
 def _place(rows: _Rows, u: int, launch: np.ndarray, placed: np.ndarray, cap: float) -> float:
-    v = rows.other[u]
-    base = launch[v]
-    ends = base + rows.hi[u]
-    keep = placed[v] & (ends > 0.0)  # intervals of placed UAVs that end after t = 0
-    t = _earliest(base + rows.lo[u], ends, keep, 0.0)
+    t = place(*rows.csr, u, launch, placed, 0.0)
     if t > cap:
-        raise InputError(f"UAV {u} cannot launch by the {cap:g} s cap on the take-off: every "
-                         f"earlier time conflicts with one of the {int(placed[v].sum())} UAVs "
-                         f"placed before it (its earliest safe launch is {t:.1f} s)")
+        _over_cap(rows, u, placed, cap, t)
     return t
+
+
+def _over_cap(rows: _Rows, u: int, placed: np.ndarray, cap: float, t: float):
+    raise InputError(f"UAV {u} cannot launch by the {cap:g} s cap on the take-off: every "
+                     f"earlier time conflicts with one of the {int(placed[rows.of(u)[0]].sum())} "
+                     f"UAVs placed before it (its earliest safe launch is {t:.1f} s)")
 
 
 def greedy_launches(shifts: ForbiddenShifts | _Rows, order, cap: float = np.inf) -> np.ndarray:
@@ -116,23 +124,17 @@ def greedy_launches(shifts: ForbiddenShifts | _Rows, order, cap: float = np.inf)
     order = np.asarray(order, dtype=np.int64)
     if order.size != rows.n or np.unique(order).size != rows.n:
         raise InputError(f"order must name each of the {rows.n} UAVs once")
-    launch = np.zeros(rows.n)
-    placed = np.zeros(rows.n, dtype=bool)
-    for u in order.tolist():
-        launch[u] = _place(rows, u, launch, placed, cap)
-        placed[u] = True
+    launch, over = greedy(*rows.csr, order, float(cap))
+    if over >= 0:
+        placed = np.zeros(rows.n, dtype=bool)
+        placed[order[:int(np.flatnonzero(order == over)[0])]] = True
+        _over_cap(rows, int(over), placed, cap, float(launch[over]))
     return launch
 
 
 def _compact(rows: _Rows, launch: np.ndarray) -> np.ndarray:
     """Move each UAV, latest first, to its earliest time against all others (never later)."""
-    launch = launch.copy()
-    everyone = np.ones(rows.n, dtype=bool)
-    for u in np.argsort(-launch, kind="stable").tolist():
-        everyone[u] = False
-        launch[u] = min(launch[u], _place(rows, u, launch, everyone, np.inf))
-        everyone[u] = True
-    return launch - launch.min()
+    return compact(*rows.csr, launch, np.argsort(-launch, kind="stable"))
 
 
 def wait_order(shifts: ForbiddenShifts) -> np.ndarray:
@@ -244,8 +246,8 @@ def eject_latest(shifts, launch_s, budget: int = 2000, seed=0, blockers: int = 2
         if not last:
             break
         u = last[int(rng.integers(len(last)))]
-        v = rows.other[u]
-        starts, ends = launch[v] + rows.lo[u], launch[v] + rows.hi[u]
+        v, lo_u, hi_u = rows.of(u)
+        starts, ends = launch[v] + lo_u, launch[v] + hi_u
         times = np.unique(np.r_[0.0, ends[(ends >= 0.0) & (ends < launch[u] - 1e-6)]])
         cover = (starts[None, :] < times[:, None]) & (ends[None, :] > times[:, None])
         count = cover.sum(axis=1)
@@ -292,10 +294,10 @@ def batch_launches(shifts: ForbiddenShifts, batches, cap: float = np.inf) -> np.
         members = [int(u) for u in members]
         starts, ends = [], []
         for u in members:
-            v = rows.other[u]
+            v, lo_u, hi_u = rows.of(u)
             mask = placed[v]
-            starts.append(launch[v[mask]] + rows.lo[u][mask])
-            ends.append(launch[v[mask]] + rows.hi[u][mask])
+            starts.append(launch[v[mask]] + lo_u[mask])
+            ends.append(launch[v[mask]] + hi_u[mask])
         t = earliest_launch(np.concatenate(starts), np.concatenate(ends))
         if t > cap:
             raise InputError(f"batch {b} ({len(members)} UAVs, first {members[0]}) cannot launch "
