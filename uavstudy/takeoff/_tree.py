@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..icdab._cells import cell_runs
+from ..icdab._geometry import _grid_keys
 from ._segments import _pieces_of, _slab_pairs
 
 __all__ = ["PathTree"]
@@ -119,17 +121,7 @@ class PathTree:
         segment) is looked up by pieces at most ``2 * small`` long, whose
         balls have radius at most ``small``.
         """
-        uav, level, block = self.tops(small)
-        centre = self._gather(self.centre, uav, level, block)
-        radius = self._gather(self.radius, uav, level, block)
-        wide = radius > small
-        idx = np.flatnonzero(wide)
-        p0 = self.points[uav[idx], block[idx]]
-        p1 = self.points[uav[idx], block[idx] + 1]
-        owner, mid = _pieces_of(p0, p1, 2.0 * small)
-        keys = np.concatenate([np.flatnonzero(~wide), idx[owner]])
-        points = np.concatenate([centre[~wide], mid])
-        balls = np.concatenate([radius[~wide], np.full(owner.size, small)])
+        (uav, level, block), (keys, points, balls) = self._balls(small)
         for a, b in _slab_pairs(points, reach + 2.0 * small, max(slab, 4.0 * (reach + small)),
                                 p=2.0):
             d = np.sqrt(((points[a] - points[b]) ** 2).sum(axis=-1))
@@ -141,6 +133,75 @@ class PathTree:
             a, b = pair // uav.size, pair % uav.size
             if a.size:
                 yield (uav[a], level[a], block[a]), (uav[b], level[b], block[b])
+
+    def _balls(self, small: float):
+        """The top blocks, and the balls that stand for them in the broad phase.
+
+        Returns ``(uav, level, block)`` of the tops and ``(keys, points,
+        balls)``: each ball's top block, centre and radius; a top wider than
+        ``small`` is stood for by the balls of its pieces (radius ``small``).
+        """
+        uav, level, block = self.tops(small)
+        centre = self._gather(self.centre, uav, level, block)
+        radius = self._gather(self.radius, uav, level, block)
+        wide = radius > small
+        idx = np.flatnonzero(wide)
+        p0 = self.points[uav[idx], block[idx]]
+        p1 = self.points[uav[idx], block[idx] + 1]
+        owner, mid = _pieces_of(p0, p1, 2.0 * small)
+        keys = np.concatenate([np.flatnonzero(~wide), idx[owner]])
+        points = np.concatenate([centre[~wide], mid])
+        balls = np.concatenate([radius[~wide], np.full(owner.size, small)])
+        return (uav, level, block), (keys, points, balls)
+
+    def intervals(self, threshold: float, small: float = 0.5, width: float = 4.0,
+                  chunk: int = 1_000_000):
+        """The forbidden intervals of every pair, compiled (:mod:`._shift_kernel`), in parts.
+
+        The same tops and refinement as :meth:`candidate_pairs` and
+        :meth:`forbidden`, the array reference; the broad phase differs. Each
+        top has a box widened by ``threshold / 2`` (a single segment's own,
+        a block's ball's); a uniform grid of cells ``width`` metres wide
+        lists the boxes of every cell it meets, and two boxes of two UAVs
+        that overlap are paired once (two tops closer than ``threshold`` have
+        overlapping boxes), ``chunk`` entries at a time. Yields ``(i, j, lo,
+        hi)``; intervals may overlap.
+        """
+        from ._shift_kernel import cell_entries, pair_intervals
+
+        uav, level, block = self.tops(small)
+        if uav.size < 2:
+            return
+        centre = self._gather(self.centre, uav, level, block)
+        radius = self._gather(self.radius, uav, level, block)
+        single = level == 0
+        ends = np.zeros((uav.size, 2, 3))
+        ends[single, 0] = self.points[uav[single], block[single]]
+        ends[single, 1] = self.points[uav[single], block[single] + 1]
+        lo = np.where(single[:, None], ends.min(axis=1), centre - radius[:, None])
+        hi = np.where(single[:, None], ends.max(axis=1), centre + radius[:, None])
+        pad = 0.5 * threshold * (1.0 + 1e-9) + 1e-12 * (float(np.abs(centre).max()) + 1.0)
+        lo, hi = lo - pad, hi + pad
+        cell, box, origin, ny, nz = cell_entries(lo, hi, float(width))
+        order = np.argsort(cell)
+        cells, starts, counts = cell_runs(cell[order])
+        box = box[order]
+        tops = np.column_stack([uav, level, block]).astype(np.int64)
+        flat = self._flat()
+        cuts = np.searchsorted(np.cumsum(counts), np.arange(chunk, box.size, chunk))
+        edges = np.unique(np.r_[0, cuts, cells.size])
+        for c_lo, c_hi in zip(edges[:-1].tolist(), edges[1:].tolist()):
+            yield pair_intervals(cells, starts, counts, c_lo, c_hi, box, lo, hi, origin,
+                                 float(width), ny, nz, tops, ends, self.points, self.times,
+                                 self.flight, self.n_seg, *flat, float(threshold))
+
+    def _flat(self):
+        """Every level's balls in one array: ``(centre, radius, level_off, n_blocks)``."""
+        n_blocks = np.array([r.shape[1] for r in self.radius], dtype=np.int64)
+        level_off = np.r_[0, np.cumsum(self.n * n_blocks)[:-1]].astype(np.int64)
+        centre = np.ascontiguousarray(np.concatenate([c.reshape(-1, 3) for c in self.centre]))
+        radius = np.ascontiguousarray(np.concatenate([r.reshape(-1) for r in self.radius]))
+        return centre, radius, level_off, n_blocks
 
     def _gather(self, arrays, uav, level, block):
         out = np.empty((uav.size,) + arrays[0].shape[2:])

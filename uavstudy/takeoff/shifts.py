@@ -24,14 +24,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import InputError, real
+from .._checks import InputError, choice, real
 from ._tree import PathTree
 
 __all__ = ["ForbiddenShifts", "forbidden_shifts"]
 
 #: Intervals kept in memory before they are merged (bounds memory on large swarms).
 _COMPACT_AT = 2_000_000
-#: Candidate block pairs refined at once.
+#: The implementations of :func:`forbidden_shifts`.
+METHODS = ("compiled", "array")
+#: Candidate block pairs refined at once (``'array'``).
 _REFINE_AT = 100_000
 
 
@@ -125,7 +127,8 @@ class ForbiddenShifts:
 
 
 def forbidden_shifts(positions, times, flight_s, threshold: float, *,
-                     launch_tolerance: float = 0.0, uavs=None) -> ForbiddenShifts:
+                     launch_tolerance: float = 0.0, uavs=None,
+                     method: str = "compiled") -> ForbiddenShifts:
     """Every pair's forbidden relative launch shifts, exactly (see the module notes).
 
     Parameters
@@ -142,6 +145,11 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
         Seconds every launch may err by (the intervals are widened by twice it).
     uavs : sequence of int, optional
         Only the pairs among these UAVs (their indices stay those of the swarm).
+    method : {'compiled', 'array'}
+        ``'compiled'`` (:meth:`._tree.PathTree.intervals`, numba) or
+        ``'array'``, the numpy reference of the same rules
+        (:meth:`._tree.PathTree.candidate_pairs` and
+        :meth:`._tree.PathTree.forbidden`); the two give the same bits.
 
     Returns
     -------
@@ -170,18 +178,16 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
         pos, flight = pos[sub], flight[sub]
     tree = PathTree(pos, t, flight)
     parts = [[], [], [], []]
-    held = 0
-    for first, second in tree.candidate_pairs(thr):
-        for k in range(0, first[0].size, _REFINE_AT):  # bounded blocks of candidate pairs
-            block = slice(k, k + _REFINE_AT)
-            i, j, lo, hi = tree.forbidden(tuple(x[block] for x in first),
-                                          tuple(x[block] for x in second), thr)
-            for store, arr in zip(parts, (i, j, lo - 2 * tol, hi + 2 * tol)):
-                store.append(arr)
-            held += i.size
-        if held > _COMPACT_AT:
+    held, limit = 0, _COMPACT_AT
+    for i, j, lo, hi in _raw_intervals(tree, thr, choice(method, "method", METHODS)):
+        # each part merged on its own first: the union of the unions is the same union
+        for store, arr in zip(parts, _merge(i, j, lo - 2 * tol, hi + 2 * tol, tree.n)):
+            store.append(arr)
+        held += i.size
+        if held > limit:
             parts = [[x] for x in _merge(*(np.concatenate(p) for p in parts), tree.n)]
             held = parts[0][0].size
+            limit = max(limit, 2 * held)  # so that the merges cost no more than the parts
     if uavs is not None and parts[0]:  # back to the swarm's indices
         parts[0] = [sub[np.concatenate(parts[0])]]
         parts[1] = [sub[np.concatenate(parts[1])]]
@@ -192,26 +198,22 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
     return ForbiddenShifts(n, i, j, lo, hi, thr, tol)
 
 
+def _raw_intervals(tree: PathTree, thr: float, method: str):
+    """The intervals of every pair, in parts, by either implementation (they may overlap)."""
+    if method == "compiled":
+        yield from tree.intervals(thr)
+        return
+    for first, second in tree.candidate_pairs(thr):
+        for k in range(0, first[0].size, _REFINE_AT):  # bounded blocks of candidate pairs
+            block = slice(k, k + _REFINE_AT)
+            yield tree.forbidden(tuple(x[block] for x in first),
+                                 tuple(x[block] for x in second), thr)
+
+
 def _merge(i, j, lo, hi, n: int):
     """The union of each pair's open intervals, as disjoint intervals sorted by pair and start."""
-    key = i.astype(np.int64) * n + j
-    order = np.lexsort((lo, key))
-    key, lo, hi = key[order], lo[order], hi[order]
-    if key.size == 0:
-        return i[order], j[order], lo, hi
-    first = np.r_[True, key[1:] != key[:-1]]
-    group = np.cumsum(first) - 1
-    run = hi.copy()  # the running largest end within each pair, by doubling steps
-    step = 1
-    while step < key.size:
-        same = group[step:] == group[:-step]
-        if not np.any(same):
-            break
-        np.maximum(run[step:], np.where(same, run[:-step], -np.inf), out=run[step:])
-        step *= 2
-    start = first.copy()
-    start[1:] |= lo[1:] >= run[:-1]  # open intervals: touching ones stay apart
-    begin = np.flatnonzero(start)
-    end = np.r_[begin[1:], key.size] - 1
-    k = key[begin]
-    return k // n, k % n, lo[begin], run[end]
+    from ._shift_kernel import union_by_pair
+
+    key, lo, hi = union_by_pair(np.asarray(i, dtype=np.int64) * n + j,
+                                np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
+    return key // n, key % n, lo, hi
