@@ -181,15 +181,12 @@ def _refine(buf, m, stack, ua, la, ba, ub, lb, bb, points, times, flight, n_seg,
 
 
 @njit(**_JIT)
-def _union(buf, m0, m):
-    """The intervals ``m0:m`` of one pair as their union: disjoint, by start (open intervals).
+def _union_into(slo, shi, lo, hi, k):
+    """The union of open intervals sorted by start, written to ``lo[k:]``, ``hi[k:]``.
 
-    Touching intervals stay apart, as in :func:`.shifts._merge`; returns the new end.
+    Touching intervals stay apart (the union leaves the common end out), as in
+    :func:`.shifts._merge`. Returns the end of what was written.
     """
-    lo, hi = buf[2], buf[3]
-    order = np.argsort(lo[m0:m])
-    slo, shi = lo[m0:m][order], hi[m0:m][order]
-    k = m0
     lo[k], hi[k] = slo[0], shi[0]
     for e in range(1, slo.size):
         if slo[e] < hi[k]:
@@ -199,6 +196,13 @@ def _union(buf, m0, m):
             k += 1
             lo[k], hi[k] = slo[e], shi[e]
     return k + 1
+
+
+@njit(**_JIT)
+def _union(buf, m0, m):
+    """The intervals ``m0:m`` of one pair as their union, in place; returns the new end."""
+    slo, shi = _by_start(buf[2][m0:m], buf[3][m0:m])
+    return _union_into(slo, shi, buf[2], buf[3], m0)
 
 
 @njit(**_JIT)
@@ -405,14 +409,7 @@ def union_by_pair(key, lo, hi):
         while end < key.size and key[end] == key[start]:
             end += 1
         slo, shi = _by_start(lo[start:end], hi[start:end])
-        ok[m], olo[m], ohi[m] = key[start], slo[0], shi[0]
-        for e in range(1, slo.size):
-            if slo[e] < ohi[m]:
-                if shi[e] > ohi[m]:
-                    ohi[m] = shi[e]
-            else:
-                m += 1
-                ok[m], olo[m], ohi[m] = key[start], slo[e], shi[e]
-        m += 1
-        start = end
+        k = _union_into(slo, shi, olo, ohi, m)
+        ok[m:k] = key[start]
+        m, start = k, end
     return ok[:m], olo[:m], ohi[:m]
