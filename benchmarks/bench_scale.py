@@ -110,6 +110,7 @@ def detection(n: int, against: str | None) -> None:
 
 
 def takeoff(n: int, folder: str | None, record: str | None = None) -> None:
+    load_before = os.getloadavg()[0]  # the record says how busy the machine was
     base = tempfile.mkdtemp(prefix="bench_scale_")
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
 
@@ -170,7 +171,8 @@ def takeoff(n: int, folder: str | None, record: str | None = None) -> None:
                                      "pairs_below": len(res["pairs_below"]),
                                      "pairs_examined": res["n_examined"],
                                      "seconds": w},
-               "conditions": "two cores shared with other work (load above 10)"}
+               "conditions": f"{os.cpu_count()} cores, load average {load_before:.1f} before "
+                             f"and {os.getloadavg()[0]:.1f} after the run"}
         write_text_atomic(record, json.dumps(out, indent=1) + "\n")
 
 

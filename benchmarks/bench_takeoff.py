@@ -2,9 +2,9 @@
 
 Targets (issue 14): plan one 500-UAV swarm with ``launch-offsets`` (forbidden shifts,
 greedy placement and the local search at its default budget) in at most 20 s, and verify
-it in at most 2 s. Issue 18 will need a 10,000-UAV schedule verified in at most 60 s and
-planned in at most 120 s: ``--scale`` measures how the cost grows, at constant density
-(start and destination ranges widened by sqrt(n / 500) from their low ends).
+it in at most 2 s. ``--scale`` measures how the cost grows, at constant density (start and
+destination ranges widened by sqrt(n / 500) from their low ends); the 10,000-UAV targets
+(planning in at most 120 s, verification in at most 60 s) are ``bench_scale.py``'s.
 
 The baseline is chapter 4's check of the DSatur schedule on the same swarm
 (:func:`uavstudy.icdab.verify_schedule` in continuous time), in the same run: the
