@@ -25,8 +25,8 @@ swarm and runs, timing each step on its own:
   continuous-time verification timed apart.
 
 Every safety figure is in continuous time, for straight flight between
-samples. Which strategies run is a grid key (``strategies``): at 5,000 and
-10,000 UAVs the chapter runs only those that fit in its time. A strategy that
+samples. Which strategies run is a grid key (``strategies``): at 10,000 UAVs at
+the paper's areas the chapter runs only those that fit in its time. A strategy that
 cannot finish (no schedule within the cap on the take-off) records its
 one-line reason in ``<strategy>_note`` and no makespan.
 """
@@ -281,19 +281,15 @@ def expected_growth(n, reference_n: int, reference_pairs: float, ranges: str) ->
     return pairs * p if math.isfinite(p) else math.nan
 
 
-#: Chapter 7's sweep, part by part: (grid, seeds). Every strategy on five swarms to 1,000
-#: UAVs and on two at 2,000, under both rules; at 5,000 the strategies that fit in the
-#: sweep's time on two shared cores, on two swarms (one at the paper's areas); at 10,000
-#: detection alone, on one swarm per rule (the take-off of 10,000 UAVs is the command
-#: line's, kept by ``benchmarks/bench_scale.py --record``).
+#: Chapter 7's sweep, part by part: (grid, seeds). Every strategy on twenty swarms to 1,000
+#: UAVs and on five of 2,000 and 5,000 under both rules, and of 10,000 at constant density;
+#: at 10,000 at the paper's areas (twenty times the paper's density) the two batching
+#: strategies without avoidance, on five swarms.
 SCALING_PLAN = (
-    ({"n_uavs": [250, 500, 1000], "ranges": ["paper", "constant_density"]}, "0:5"),
-    ({"n_uavs": [2000], "ranges": ["paper", "constant_density"]}, "0:2"),
-    ({"n_uavs": [5000], "ranges": ["constant_density"],
-      "strategies": ["standard+dsatur+launch_offsets"]}, "0:2"),
-    ({"n_uavs": [5000], "ranges": ["paper"], "strategies": ["standard+dsatur"]}, "0:1"),
-    ({"n_uavs": [10000], "ranges": ["paper", "constant_density"],
-      "strategies": ["none"]}, "0:1"),
+    ({"n_uavs": [250, 500, 1000], "ranges": ["paper", "constant_density"]}, "0:20"),
+    ({"n_uavs": [2000, 5000], "ranges": ["constant_density", "paper"]}, "0:5"),
+    ({"n_uavs": [10000], "ranges": ["constant_density"]}, "0:5"),
+    ({"n_uavs": [10000], "ranges": ["paper"], "strategies": ["standard+dsatur"]}, "0:5"),
 )
 
 
