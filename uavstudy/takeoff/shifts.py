@@ -7,9 +7,9 @@ conflict at ``s`` when, so shifted and both in the air, they come closer than
 the threshold ``D = 2R + margin`` at some instant (straight flight between
 samples). The set of such shifts is a union of open intervals, computed
 exactly: every pair of segments that can come closer than ``D`` in space
-(:func:`._segments.space_pairs`) forbids one interval of shifts, in closed
-form (:func:`._kernel.forbidden_interval`), and the intervals of a pair are
-merged.
+(found through the block hierarchy of :mod:`._tree`) forbids one interval of
+shifts, in closed form (:func:`._kernel.forbidden_interval`), and the
+intervals of a pair are merged into their union.
 
 Launch tolerance: if every UAV may launch up to ``T`` seconds early or late,
 a shift may move by up to ``2T`` either way, so each interval is widened by
@@ -146,10 +146,10 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
     uavs : sequence of int, optional
         Only the pairs among these UAVs (their indices stay those of the swarm).
     method : {'compiled', 'array'}
-        ``'compiled'`` (:meth:`._tree.PathTree.intervals`, numba) or
-        ``'array'``, the numpy reference of the same rules
-        (:meth:`._tree.PathTree.candidate_pairs` and
-        :meth:`._tree.PathTree.forbidden`); the two give the same bits.
+        ``'compiled'`` (``PathTree.intervals`` of the private module
+        ``_tree``, compiled by numba) or ``'array'``, the numpy reference of
+        the same rules (``PathTree.candidate_pairs`` and
+        ``PathTree.forbidden``); the two give the same bits.
 
     Returns
     -------
