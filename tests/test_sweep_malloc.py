@@ -199,8 +199,11 @@ def test_the_plugin_brings_the_page_faults_of_a_cell_down_on_a_default_cluster(e
         replies = client.register_plugin(ex.MallocThresholds())
         assert [r["status"] for r in replies.values()] == ["OK"]
         raised = [cell(1) for _ in range(2)]
+    # the compiled detection makes few large temporaries, so the cell's faults fall by about
+    # five times (from near 100k), no longer by a hundred
     worst_pinned = min(faults for _, faults in pinned)
-    assert all(faults < worst_pinned / 5 for _, faults in raised), (pinned, raised)
+    assert all(faults < worst_pinned / 3 for _, faults in raised), (
+        [f for _, f in pinned], [f for _, f in raised])
     assert pinned[0][0] == raised[0][0]  # speed only: the same record
 
 
