@@ -7,17 +7,12 @@ import pytest
 
 from uavstudy import generate_swarm, load_trajectories
 from uavstudy._io import sha256
-from uavstudy.cli import main
+from cli_runner import run_cli
 
 
 def run(args, capsys):
     """Run the CLI in-process; argparse's own refusals exit through SystemExit."""
-    try:
-        code = main(args)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, *args)
 
 
 def test_generate_json_and_file(tmp_path, capsys):

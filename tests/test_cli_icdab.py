@@ -5,6 +5,7 @@ import zipfile
 import numpy as np
 import pytest
 
+from cli_runner import run_cli
 from uavstudy.cli import main
 from uavstudy.data import generate_swarm, load_trajectories
 from uavstudy.icdab.detection import detect_collisions
@@ -17,13 +18,7 @@ def data_file(tmp_path_factory):
     return path
 
 
-def _run(capsys, *argv):
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as exc:  # argparse refuses a value before the command runs
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
+_run = run_cli
 
 
 def test_json_record(capsys, data_file):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from uavstudy.cli import main
+from cli_runner import run_cli
 from uavstudy.data import generate_swarm
 
 SMALL_TRAIN = ["--axis", "z", "--hidden", "2", "--epochs", "2"]
@@ -28,12 +28,7 @@ def _snapshot(target: Path) -> dict:
 
 
 def _run(capsys, argv):
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, *argv)
 
 
 # (name, how to lay out the existing target, the command writing into it)

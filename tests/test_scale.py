@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from uavstudy import InputError, generate_swarm, load_trajectories
-from uavstudy.cli import main
+from cli_runner import run_cli
 from uavstudy.data.swarm import RANGE_RULES, range_rule
 from uavstudy.icdab import Swarm, detect_collisions
 from uavstudy.icdab.pads import expected_pad_pairs, pad_pairs
@@ -16,12 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(args, capsys):
-    try:
-        code = main(args)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, *args)
 
 
 @pytest.mark.parametrize("n", [250, 500, 2000, 10_000])

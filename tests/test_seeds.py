@@ -160,11 +160,7 @@ def test_distribution_by_hand():
     (["--seeds", "0:2", "--grid", "limit=0"], "limit must be an integer >= 1"),
 ])
 def test_the_command_line_refuses_bad_seeds_and_limits(capsys, argv, match):
-    from uavstudy.cli import main
+    from cli_runner import run_cli
 
-    try:
-        code = main(["sweep", "icdab_seeds", *argv])
-    except SystemExit as exc:  # argparse refuses a value before the command runs
-        code = exc.code
-    out, err = capsys.readouterr()
+    code, out, err = run_cli(capsys, "sweep", "icdab_seeds", *argv)
     assert code == 2 and out == "" and err.count("\n") == 1 and match in err

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import takeoff_checker
+from cli_runner import run_cli
 from uavstudy.cli import main
 from uavstudy.cli import takeoff as cli
 from uavstudy.data import generate_swarm, load_trajectories
@@ -23,9 +24,7 @@ def small(tmp_path_factory):
 
 
 def _run(capsys, *argv):
-    code = main(["takeoff", *map(str, argv)])
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, "takeoff", *argv)
 
 
 def test_the_command_line_names_agree_with_the_library():

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import takeoff_checker
+from cli_runner import run_cli
 from uavstudy.cli import main
 from uavstudy.cli import takeoff as cli
 from uavstudy.data import generate_swarm, load_trajectories
@@ -26,9 +27,7 @@ def small(tmp_path_factory):
 
 
 def _run(capsys, *argv):
-    code = main(["takeoff", *map(str, argv)])
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, "takeoff", *argv)
 
 
 def _as_paths(folder, npz, tmp_path, name):
