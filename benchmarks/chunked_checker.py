@@ -14,9 +14,10 @@ and so needs n^2 work): it never imports uavstudy, reads ``launch.json`` and
    closer than that lies in the same or in adjacent columns, so only those
    pairs are measured. Pairs whose common flight is shorter than ``dt`` are
    kept, whatever their distance.
-2. *Exact segment minima* for each pair kept: the two shifted clocks'
-   breakpoints are merged, and on each piece the relative position is
-   linear, with a closed-form smallest distance.
+2. *Exact segment minima* for each pair kept (the tests' checker's
+   ``exact_pair``): the two shifted clocks' breakpoints are merged, and on
+   each piece the relative position is linear, with a closed-form smallest
+   distance.
 
 Memory grows with one instant's points and the pairs kept, never with n^2.
 
@@ -28,9 +29,10 @@ import sys
 
 import numpy as np
 
-# the files are read exactly as the tests' independent checker reads them
+# the files are read, and each pair kept measured, exactly as the tests' independent checker
+# does: this module adds only the chunked broad phase
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
-from takeoff_checker import read  # noqa: E402
+from takeoff_checker import exact_pair, read  # noqa: E402
 
 
 def _at(times, positions, uavs, tau):
@@ -64,27 +66,6 @@ def _column_pairs(xy, width):
         b = np.repeat(lo, count) + (np.arange(a.size) - np.repeat(np.cumsum(count) - count, count))
         out.append(np.column_stack([order[a], order[b]]))
     return np.concatenate(out) if out else np.zeros((0, 2), dtype=np.int64)
-
-
-def exact_pair(launch, flight, times, positions, i, j):
-    """The exact smallest distance of UAVs i and j while both are in the air (inf: never)."""
-    a = max(launch[i], launch[j])
-    b = min(launch[i] + flight[i], launch[j] + flight[j])
-    if a > b:
-        return np.inf
-    marks = np.concatenate([launch[i] + times, launch[j] + times, [a, b]])
-    marks = np.unique(marks[(marks >= a) & (marks <= b)])
-    pi = _at(times, positions, np.full(marks.size, i), marks - launch[i])
-    pj = _at(times, positions, np.full(marks.size, j), marks - launch[j])
-    d = pj - pi
-    if marks.size == 1:
-        return float(np.sqrt(d[0] @ d[0]))
-    d0, v = d[:-1], d[1:] - d[:-1]
-    vv = (v * v).sum(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = np.where(vv > 0, -(d0 * v).sum(axis=1) / vv, 0.0)
-    p = d0 + np.clip(u, 0.0, 1.0)[:, None] * v
-    return float(np.sqrt((p * p).sum(axis=1)).min())
 
 
 def check(folder, dt=0.25, threshold=None, progress=None):
