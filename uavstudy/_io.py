@@ -1,4 +1,13 @@
-"""Atomic file writes: a temporary name in the same folder, then a rename."""
+"""Atomic file writes: a temporary name in the same folder, then a rename.
+
+The record is read-only under the tests. When the environment variable
+:data:`READ_ONLY_RECORD` names a folder (``tests/conftest.py`` sets it for
+every test and every notebook nbval executes), a write aimed inside the
+study's ``data/`` folder, the record, lands at the same relative path inside
+that folder instead. A chapter executed by the tests then writes its records
+beside the test run and reads the committed ones; only ``uavstudy
+reproduce``, run without the variable, writes the record.
+"""
 from __future__ import annotations
 
 import contextlib
@@ -8,6 +17,29 @@ from pathlib import Path
 
 from ._checks import InputError, writable_dir
 
+#: The environment variable that makes the record read-only (module notes).
+READ_ONLY_RECORD = "UAVSTUDY_READ_ONLY_RECORD"
+
+
+def record_folder() -> Path:
+    """The study's record: the ``data/`` folder beside the package's source."""
+    return Path(__file__).resolve().parents[1] / "data"
+
+
+def write_target(path) -> Path:
+    """Where a write aimed at ``path`` goes: ``path``, or its place outside a read-only record."""
+    target = Path(path)
+    scratch = os.environ.get(READ_ONLY_RECORD)
+    if not scratch:
+        return target
+    try:
+        inside = target.resolve().relative_to(record_folder())
+    except ValueError:
+        return target
+    moved = Path(scratch) / "data" / inside
+    moved.parent.mkdir(parents=True, exist_ok=True)
+    return moved
+
 
 @contextlib.contextmanager
 def atomic_path(path, suffix: str | None = None):
@@ -16,7 +48,7 @@ def atomic_path(path, suffix: str | None = None):
     On any error the temporary file is removed and ``path`` is left as it was,
     so a good file is never replaced by a half-written one.
     """
-    target = Path(path)
+    target = write_target(path)
     folder = writable_dir(target.parent if str(target.parent) else ".")
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix or target.suffix, dir=folder)
     os.close(fd)
@@ -37,10 +69,10 @@ def _umask() -> int:
 
 
 def write_text_atomic(path, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically and return the path."""
+    """Write ``text`` to ``path`` atomically and return the file written (:func:`write_target`)."""
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
-    return Path(path)
+    return write_target(path)
 
 
 def sha256(path) -> str:

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import InputError, choice, existing_file, finite_array
-from .._io import atomic_path
+from .._io import atomic_path, write_target
 
 __all__ = ["TrajectorySet", "load_trajectories", "trajectory_shape", "FORMATS"]
 
@@ -130,13 +130,15 @@ class TrajectorySet:
         Returns
         -------
         Path
+            The file written (elsewhere than ``path`` only under a read-only
+            record, :mod:`uavstudy._io`).
         """
         path = Path(path)
         fmt = choice(format or path.suffix.lstrip(".").lower(), "format", FORMATS)
         writer = {"npz": self._write_npz, "csv": self._write_csv, "mat": self._write_mat}[fmt]
         with atomic_path(path) as tmp:
             writer(tmp)
-        return path
+        return write_target(path)
 
     def _write_npz(self, tmp: Path) -> None:
         meta = np.frombuffer(json.dumps(self.metadata, sort_keys=True).encode(), dtype=np.uint8)
