@@ -25,7 +25,9 @@ Beyond the paper. Each planner returns a
 The per-UAV planners work on the exact forbidden shifts of every pair
 (:mod:`.shifts`), widened by the tolerance and by a microsecond
 (:data:`HAIR_S`), so that a launch placed at the very end of a forbidden
-interval is never read as a touch by a checker that rounds differently. A
+interval is never read as a touch by a checker that rounds differently, and
+rounded outward to the planners' grid (:meth:`.ForbiddenShifts.on_grid`), so
+that every decision of the search is the same on any machine. A
 UAV that cannot launch by the cap on the take-off (:data:`TAKEOFF_CAP_S`) is
 refused with one line naming it.
 """
@@ -112,8 +114,8 @@ def _exact_shifts(pos, clock, flight, thr, shifts):
 
 
 def _padded(shifts: ForbiddenShifts, tolerance: float) -> ForbiddenShifts:
-    """The shifts the planners avoid: widened by ``2 T`` plus :data:`HAIR_S`."""
-    return shifts.widened(tolerance + 0.5 * HAIR_S)
+    """The shifts the planners avoid: widened by ``2 T`` plus :data:`HAIR_S`, on the grid."""
+    return shifts.widened(tolerance + 0.5 * HAIR_S).on_grid()
 
 
 def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP_S,
@@ -157,7 +159,7 @@ def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP
     batch = batches.batch_of(swarm.n_uavs)
     m = int(found.delay_samples)
     if tol > 0.0:  # grow the delay until no shift is within 2T of a forbidden one
-        wide = exact.widened(tol)
+        wide = _padded(exact, tol)
         while wide.violations(batch * m * step).size:
             m += 1
             if (len(groups) - 1) * m * step > cap:

@@ -17,6 +17,16 @@ a shift may move by up to ``2T`` either way, so each interval is widened by
 the exact ones under any launch errors within ``T`` (if ``s`` is at least
 ``2T`` from every forbidden shift, so is no ``s + e`` with ``|e| <= 2T``
 forbidden).
+
+The planners' grid (:meth:`ForbiddenShifts.on_grid`): the planners avoid the
+intervals rounded outward to multiples of :data:`PLAN_GRID_S` (``2**-20`` s,
+about a microsecond), past any end within :data:`GRID_GUARD_S` of a grid
+value. Every launch time they compute is then a sum and difference of grid
+values, which floating point holds exactly, so each decision (which time is
+earlier, which schedule is shorter) is the same on every machine: the last
+digits in which two processors differ (about 1e-12 s here) never move an end
+across the grid. Rounding outward only forbids more, so a schedule safe on
+the grid is safe against the exact intervals.
 """
 from __future__ import annotations
 
@@ -27,7 +37,12 @@ import numpy as np
 from .._checks import InputError, choice, real
 from ._tree import PathTree
 
-__all__ = ["ForbiddenShifts", "forbidden_shifts"]
+__all__ = ["ForbiddenShifts", "forbidden_shifts", "PLAN_GRID_S", "GRID_GUARD_S"]
+
+#: The planners' time grid, seconds (a power of two: sums of grid values are exact).
+PLAN_GRID_S = 2.0 ** -20
+#: An interval end this close to a grid value is rounded outward past it, seconds.
+GRID_GUARD_S = 1e-9
 
 #: Intervals kept in memory before they are merged (bounds memory on large swarms).
 _COMPACT_AT = 2_000_000
@@ -88,6 +103,28 @@ class ForbiddenShifts:
         i, j, lo, hi = _merge(self.pair_i, self.pair_j, self.lo - extra, self.hi + extra,
                               self.n_uavs)
         return ForbiddenShifts(self.n_uavs, i, j, lo, hi, self.threshold, tol)
+
+    def on_grid(self) -> "ForbiddenShifts":
+        """The intervals rounded outward to the planners' grid (module notes).
+
+        Each ``lo`` moves down to the grid value below ``lo - GRID_GUARD_S``,
+        each ``hi`` up to the one above ``hi + GRID_GUARD_S``; intervals that
+        come to overlap are merged.
+
+        Examples
+        --------
+        >>> f = ForbiddenShifts(2, np.array([0]), np.array([1]), np.array([-1.0]),
+        ...                     np.array([0.3]), 1.0)
+        >>> g = f.on_grid()
+        >>> float(g.lo[0] * 2**20), float(g.hi[0] * 2**20), bool(g.hi[0] > 0.3)
+        (-1048577.0, 314573.0, True)
+        """
+        scale = 1.0 / PLAN_GRID_S
+        lo = np.floor((self.lo - GRID_GUARD_S) * scale) / scale
+        hi = np.ceil((self.hi + GRID_GUARD_S) * scale) / scale
+        i, j, lo, hi = _merge(self.pair_i, self.pair_j, lo, hi, self.n_uavs)
+        return ForbiddenShifts(self.n_uavs, i, j, lo, hi, self.threshold,
+                               self.launch_tolerance)
 
     def by_uav(self):
         """The intervals seen from each UAV: ``L_u - L_v`` must avoid ``(lo, hi)``.
