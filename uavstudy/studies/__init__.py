@@ -8,6 +8,8 @@ what a chapter computes over seeds, laid out as cells of the grid runner
   chapters 2 and 3, every (axis, activation, seed) as one cell and one tidy
   table (:func:`compare_activations`);
 * :mod:`~uavstudy.studies.ablations`: chapter 3's hyperparameter sweeps;
+* :mod:`~uavstudy.studies.grid_record`: chapters 2 and 3's kept record of their
+  grids, and when it holds the grids asked for (:func:`record_fits`);
 * :mod:`~uavstudy.studies.icdab_seeds`: chapter 4's figures on one swarm as one
   record (:func:`seed_record`), and their distribution over swarms;
   :mod:`~uavstudy.studies.seed_table`: the kept record read back
@@ -33,6 +35,10 @@ from .icdab_seeds import key
 from .icdab_seeds import seed_record
 from .icdab_seeds import swarm_record
 from .seed_table import cached_seed_table
+from .grid_record import grid_spec
+from .grid_record import record_fits
+from .grid_record import split_record
+from .grid_record import write_grid_record
 from .prediction_cells import InMemoryTrajectories
 from .prediction_cells import cell_keys
 from .prediction_cells import cell_record
@@ -75,14 +81,17 @@ __all__ = [
     "check_takeoff_params",
     "compare_activations",
     "distribution",
+    "grid_spec",
     "hyperparameter_sweeps",
     "icdab_record",
     "key",
+    "record_fits",
     "prediction_cell",
     "run_grids",
     "scale_cell",
     "scale_tasks",
     "seed_record",
+    "split_record",
     "strategy_key",
     "study_tasks",
     "swarm_record",
@@ -90,6 +99,7 @@ __all__ = [
     "takeoff_table",
     "tidy_rows",
     "train_record",
+    "write_grid_record",
 ]
 
 # the hook: the study's tasks join the runner's registry (the runner imports nothing up here)
