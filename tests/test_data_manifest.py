@@ -1,6 +1,12 @@
-"""The committed datasets in data/ regenerate bit for bit from their manifest."""
+"""The committed datasets in data/ regenerate from their manifest, to 1e-9 m.
+
+Not to the bit: another processor or BLAS kernel sums the generator's products in
+another order, and the positions differ from the record's in their last digits
+(about 1e-11 m, 1e-13 relative). On the record's own machine they are the same bits.
+"""
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from uavstudy import InputError
@@ -23,7 +29,11 @@ def test_regenerating_gives_identical_arrays_and_metadata(name):
     entry = next(e for e in read_manifest(DATA) if e["file"] == name)
     stored = load_trajectories(DATA / name)
     fresh = regenerate(entry)
-    assert fresh.equals(stored), f"{name} no longer regenerates: re-execute chapter 1"
+    assert fresh.metadata == stored.metadata
+    for field in ("positions", "times", "waypoints", "time_points"):
+        np.testing.assert_allclose(getattr(fresh, field), getattr(stored, field), rtol=0,
+                                   atol=1e-9, err_msg=f"{name} no longer regenerates: "
+                                   f"re-execute chapter 1")
 
 
 def test_write_and_check_round_trip(tmp_path):
