@@ -34,6 +34,10 @@ def test_regenerating_gives_identical_arrays_and_metadata(name):
         np.testing.assert_allclose(getattr(fresh, field), getattr(stored, field), rtol=0,
                                    atol=1e-9, err_msg=f"{name} no longer regenerates: "
                                    f"re-execute chapter 1")
+    assert fresh.allclose(stored)
+    moved = stored.positions.copy()
+    moved[0, 5, 2] += 1e-8  # a change above the tolerance is seen
+    assert not fresh.allclose(stored.with_positions(moved))
 
 
 def test_write_and_check_round_trip(tmp_path):

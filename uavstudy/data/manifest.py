@@ -73,13 +73,22 @@ def regenerate(entry: dict) -> TrajectorySet:
                           **entry["parameters"])
 
 
-def check_folder(folder: str | os.PathLike) -> dict:
+def check_folder(folder: str | os.PathLike, atol: float = 1e-9) -> dict:
     """Regenerate every manifest entry and compare it with the stored file.
+
+    Parameters
+    ----------
+    folder : path
+    atol : float
+        Largest difference of any array value, metres or seconds
+        (:meth:`TrajectorySet.allclose`: another processor differs from the
+        record's by about 1e-11 m).
 
     Returns
     -------
     dict
-        ``file -> True`` when arrays and metadata are identical.
+        ``file -> True`` when the metadata are equal and the arrays agree to ``atol``.
     """
-    return {e["file"]: regenerate(e).equals(load_trajectories(Path(folder) / e["file"]))
+    return {e["file"]: regenerate(e).allclose(load_trajectories(Path(folder) / e["file"]),
+                                              atol=atol)
             for e in read_manifest(folder)}

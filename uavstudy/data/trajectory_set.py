@@ -112,6 +112,21 @@ class TrajectorySet:
             and self.metadata == other.metadata
         )
 
+    def allclose(self, other: "TrajectorySet", atol: float = 1e-9) -> bool:
+        """True when every array agrees to ``atol`` (metres, seconds) and the metadata are equal.
+
+        The test of a regenerated dataset: another processor or BLAS kernel
+        rounds the generator's sums differently, by about 1e-11 m
+        (:ref:`methods-record`); on one machine the arrays are the same bits.
+        """
+        return (
+            isinstance(other, TrajectorySet)
+            and all(getattr(self, n).shape == getattr(other, n).shape
+                    and np.allclose(getattr(self, n), getattr(other, n), rtol=0.0, atol=atol)
+                    for n in ("positions", "times", "waypoints", "time_points"))
+            and self.metadata == other.metadata
+        )
+
     def __repr__(self) -> str:
         gen = self.metadata.get("generator", "?")
         return f"TrajectorySet(n_uavs={self.n_uavs}, n_samples={self.n_samples}, generator={gen!r})"
