@@ -110,17 +110,29 @@ class LowerBound(SummaryDisplay):
 
 
 def ordering_bound(gap: np.ndarray) -> float:
-    """Shortest Hamiltonian path through a clique, arc ``a -> b`` weighing ``gap[a, b]``.
+    """A lower bound on a clique's take-off: its shortest Hamiltonian path, ``a -> b`` weighing
+    ``gap[a, b]``.
 
-    Exact (dynamic programming over subsets) up to 14 UAVs; beyond, the sum
-    of the ``k - 1`` smallest outgoing arcs (a lower bound on it).
+    Beyond the paper (step 1 of the module's proof). ``gap[a, b]`` is how long
+    ``b`` must wait if it launches after ``a``. Sorted by launch time, a safe
+    schedule's take-off over the clique is the sum of its consecutive gaps,
+    each at least the ``gap`` of its pair, so it is at least the cheapest
+    order's sum of consecutive ``gap``. That sum bounds the take-off; it is not
+    the shortest take-off itself, which must also keep the waits between
+    UAVs that are not consecutive in the order and can be longer. Exact
+    (dynamic programming over subsets) up to 14 UAVs; beyond, the sum of the
+    ``k - 1`` smallest outgoing arcs, a lower bound on that path.
 
     Examples
     --------
-    Three UAVs: the best order is 0, 1, 2 (5 s, then 2 s).
+    Three UAVs: the cheapest order is 0, 1, 2, with consecutive waits of 5 s and 2 s,
+    so every safe take-off of the three lasts at least 7 s.
 
     >>> ordering_bound(np.array([[0.0, 5.0, 9.0], [4.0, 0.0, 2.0], [9.0, 7.0, 0.0]]))
     7.0
+
+    The shortest take-off of the same three is 9 s (0, 1, 2 at 0, 5 and 9 s): UAV 2
+    must also wait ``gap[0, 2] = 9`` s after UAV 0, which the bound leaves out.
     """
     k = gap.shape[0]
     if k < 2:
