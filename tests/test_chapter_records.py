@@ -73,7 +73,7 @@ def test_every_claim_the_referee_named_is_in_the_table(verdicts):
     # the per-axis sentences of section 4.1, and the three tables, both metrics
     assert {"4.1-2", "4.1-3", "4.1-4", "4.1-5", "4.1-6", "4.1-7"} <= set(claims.index)
     for t in "567":
-        assert {f"4.1-{t}-mse", f"4.1-{t}-smape"} <= set(claims.index)
+        assert {f"4.1-T{t}-mse", f"4.1-T{t}-smape"} <= set(claims.index)
     cells = verdicts[verdicts["level"] == "table cell"]
     assert len(cells) == 48 + 24  # Tables 5-7 (8 x 3 x 2) and Table 9 (8 x 3)
 
@@ -93,7 +93,7 @@ def test_an_accidental_smape_agreement_is_not_a_reproduction(verdicts):
     accidental = cells[cells["note"].str.startswith("accidental")]
     assert len(accidental) >= 1
     assert (accidental["verdict"] == "not reproduced").all()
-    asg_y = verdicts.set_index("id").loc["4.1-6-smape-adaptoswelligauss"]
+    asg_y = verdicts.set_index("id").loc["4.1-T6-smape-adaptoswelligauss"]
     assert asg_y["verdict"] == "not reproduced" and "decades" in asg_y["note"]
 
 

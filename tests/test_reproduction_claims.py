@@ -71,7 +71,10 @@ def test_the_table1_claim_is_not_determinable_and_reads_the_order_as_a_bound(swa
     for rec, own in ((low, "reproduced"), (high, "not reproduced")):
         row = verdict_table(prediction_claims(rec, swarm)).set_index("id").loc["2-1"]
         assert row["verdict"] == row["second_verdict"] == "not determinable"
-        assert row["sensitivity_verdict"] == own  # our own errors against the claimed order
+        assert pd.isna(row["n_seeds"]) and pd.isna(row["share_better"])  # no pairs
+        # our own errors against the claimed order: shown in the note, not as a verdict
+        assert row["sensitivity_verdict"] == ""
+        assert f"on the minjerk data {own}" in row["note"]
 
 
 def test_claims_without_chapter_3_are_not_determinable(swarm):

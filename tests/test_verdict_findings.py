@@ -1,4 +1,5 @@
-"""The verdict chapter reads whatever findings chapters 5-7 have written, and nothing else."""
+"""The verdict chapter reads whatever findings the chapters beyond the paper have written
+(every ``NN_findings.json``, chapter 10's too), and nothing else."""
 import json
 
 import pandas as pd
@@ -36,16 +37,20 @@ def test_no_file_is_an_empty_table_and_a_sentence(tmp_path):
     assert beside_claims(found, _table()).empty
 
 
-def test_every_existing_file_of_chapters_5_to_7_is_read_in_order(tmp_path):
+def test_every_existing_file_of_a_chapter_is_read_in_order(tmp_path):
     _write(tmp_path, "06_findings.json", [_finding(id="T6-1", paper_claim=None,
                                                    contribution="ICDAB", quantity="count",
                                                    ours_low=None, ours_high=None,
                                                    reference=None, reference_median=None)],
            chapter="notebooks/06_safe_as_flown.ipynb")
     _write(tmp_path, "05_findings.json", [_finding()])
-    _write(tmp_path, "04_findings.json", [_finding(id="not-read")])  # not a chapter 5-7 file
+    _write(tmp_path, "10_findings.json", [_finding(id="T10-1", paper_claim=None)],
+           chapter="notebooks/10_more.ipynb")  # a later chapter beyond the paper
+    _write(tmp_path, "findings.json", [_finding(id="not-read")])  # the summary record
+    _write(tmp_path, "5_findings.json", [_finding(id="not-read-either")])  # not NN_
     found = read_findings(tmp_path)
-    assert found["id"].tolist() == ["T5-1", "T6-1"]
+    assert found["id"].tolist() == ["T5-1", "T6-1", "T10-1"]
+    found = found[found["id"] != "T10-1"]
     md = findings_markdown(found)
     assert "{doc}`/notebooks/05_takeoff_planner`" in md and "57 s [55 s, 60 s], 20 seeds" in md
     assert "DSatur batching: 100 s" in md and "| – |" in md  # a finding with no reference
@@ -76,7 +81,7 @@ def test_a_finding_naming_an_unknown_claim_is_refused(tmp_path):
 def test_the_summary_record_counts_per_contribution_apart_from_construction(tmp_path):
     rows = [Claim(id=i, section="1", claim="c", kind="property", paper="p", ours="o",
                   verdict=v, second_verdict=v, second_reading="r", rule="r", evidence="e")
-            for i, v in (("1-1", "reproduced"), ("1-2", "not reproduced"),
+            for i, v in (("1-1", "reproduced"), ("4.2-4", "not reproduced"),
                          ("1-3", "not reproduced"), ("3.2-1", "not reproduced"))]
     path = write_summary_findings(tmp_path / "f.json", ["One."], verdict_table(rows),
                                   source="nb")

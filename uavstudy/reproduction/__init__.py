@@ -5,18 +5,18 @@
 * :mod:`~uavstudy.reproduction.prediction_verdicts`: the claims of sections 2, 3.2, 4 and 4.1,
   from the records of chapters 2 and 3;
 * :mod:`~uavstudy.reproduction.icdab_verdicts`: the claims of the abstract, section 1 and
-  section 4.2 (ICDAB);
+  section 4.2 (ICDAB), on the evidence of :mod:`~uavstudy.reproduction.swarm_evidence`;
 * :mod:`~uavstudy.reproduction.findings`: the findings of the chapters beyond the paper
-  (5-7), and the headline record of the book's front page.
+  (every ``NN_findings.json``), and the headline record of the book's front page.
 """
 from .findings import FINDING_FIELDS
 from .findings import beside_claims
 from .findings import findings_markdown
 from .findings import read_findings
 from .findings import write_summary_findings
-from .icdab_verdicts import IcdabEvidence
 from .icdab_verdicts import icdab_claims
-from .icdab_verdicts import icdab_evidence
+from .swarm_evidence import IcdabEvidence
+from .swarm_evidence import icdab_evidence
 from .policy import ACCIDENT_DECADES
 from .policy import BY_CONSTRUCTION
 from .policy import KINDS
@@ -46,13 +46,17 @@ from .prediction_verdicts import CONCLUSIONS
 from .prediction_verdicts import prediction_claims
 from .prediction_verdicts import sensitivity_summary
 from .table import CONTRIBUTIONS
+from .table import COUNTED_LEVELS
 from .table import LEVELS
+from .table import NUMERIC_COLUMNS
 from .table import QUANTITIES
 from .table import VERDICT_COLUMNS
 from .table import Claim
 from .table import by_section
+from .table import comparison_numbers
 from .table import contribution_of
 from .table import counts_by_contribution
+from .table import rule_numbers
 from .table import verdict_counts
 from .table import verdict_markdown
 from .table import verdict_table
@@ -63,9 +67,11 @@ __all__ = [
     "BY_CONSTRUCTION",
     "CONCLUSIONS",
     "CONTRIBUTIONS",
+    "COUNTED_LEVELS",
     "FINDING_FIELDS",
     "KINDS",
     "LEVELS",
+    "NUMERIC_COLUMNS",
     "MAJORITY",
     "POLICY",
     "QUANTITIES",
@@ -79,6 +85,7 @@ __all__ = [
     "agrees",
     "beside_claims",
     "by_section",
+    "comparison_numbers",
     "best_of",
     "clip_floor",
     "comparison_verdict",
@@ -96,6 +103,7 @@ __all__ = [
     "property_verdict",
     "ranking_verdict",
     "read_findings",
+    "rule_numbers",
     "sensitivity_summary",
     "smape_verdict",
     "spearman_interval",

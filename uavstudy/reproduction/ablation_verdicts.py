@@ -16,7 +16,7 @@ from ..paper import ACTIVATION_HYPERPARAMETERS
 from ._claims import _ASG, _claim, _names
 from .._stats import observed_range
 from .policy import VERDICTS, comparison_verdict, property_verdict, verdict
-from .table import Claim
+from .table import Claim, comparison_numbers
 
 __all__: list = []
 
@@ -30,6 +30,10 @@ def _shape_claims(noise: Optional[pd.DataFrame], parts_note: str) -> list:
     c = shape_properties("adaptoswelligauss_beta014")
     j = branch_jump(_ASG, alpha)
     jc = branch_jump("adaptoswelligauss_beta014", alpha)
+    # the one number each property's test reads, for the formula and the coded variant
+    low = [min(q["min"], q["far_minus"][1]) for q in (p, c)]
+    jumps = [max(abs(q["jump"]), abs(q["slope_jump"])) for q in (j, jc)]
+    turns = [_rise_and_fall(a) for a in (_ASG, "adaptoswelligauss_beta014")]
     coded = "the authors' sigma(0.14 x) in swish (the elementwise one of their coded variants)"
     out = [
         _claim(id="3.2-1", section="3.2", claim="AdaptoSwelliGauss is unbounded above",
@@ -40,39 +44,48 @@ def _shape_claims(noise: Optional[pd.DataFrame], parts_note: str) -> list:
                second_verdict=property_verdict(c["far_plus"][1] > 1e3),
                second_reading=coded,
                rule="unbounded above when f(1e6) > 1e3; the Elliott branch times a Gaussian "
-                    "tends to 0",
-               evidence="chapter 3, Unbounded above, bounded below", evidence_ref="ch3-bounds"),
+                    "tends to 0 (the number: f(1e6))",
+               evidence="chapter 3, Unbounded above, bounded below", evidence_ref="ch3-bounds",
+               quantity="other", better="higher", threshold=1e3,
+               ours_value=float(p["far_plus"][1]) + 0.0,
+               second_value=float(c["far_plus"][1]) + 0.0),
         _claim(id="3.2-2", section="3.2", claim="AdaptoSwelliGauss is bounded below",
                kind="property", paper="bounded below",
                ours=f"smallest value {p['min']:.3f} (swish's minimum, at x = {p['argmin']:.2f})",
-               verdict=property_verdict(np.isfinite(p["min"]) and p["far_minus"][1] > -1e3),
-               second_verdict=property_verdict(np.isfinite(c["min"])
-                                                    and c["far_minus"][1] > -1e3),
+               verdict=property_verdict(low[0] > -1e3),
+               second_verdict=property_verdict(low[1] > -1e3),
                second_reading=coded,
-               rule="bounded below when the smallest value on [-20, 20] is finite and "
-                    "f(-1e6) > -1e3",
-               evidence="chapter 3, Unbounded above, bounded below", evidence_ref="ch3-bounds"),
+               rule="bounded below when the smallest value on [-20, 20] and f(-1e6) are both "
+                    "above -1e3 (the number: the smaller of the two)",
+               evidence="chapter 3, Unbounded above, bounded below", evidence_ref="ch3-bounds",
+               quantity="other", better="higher", threshold=-1e3, ours_value=low[0],
+               second_value=low[1]),
         _claim(id="3.2-3", section="3.2",
                claim="AdaptoSwelliGauss is smooth, facilitating differentiability",
                kind="property", paper="smooth",
                ours=f"jumps by {j['jump']:+.4f} at alpha = {alpha:g}, its slope by "
                     f"{j['slope_jump']:+.3f}",
-               verdict=property_verdict(abs(j["jump"]) < 1e-12 and abs(j["slope_jump"]) < 1e-12),
-               second_verdict=property_verdict(abs(jc["jump"]) < 1e-12
-                                                    and abs(jc["slope_jump"]) < 1e-12),
+               verdict=property_verdict(jumps[0] < 1e-12),
+               second_verdict=property_verdict(jumps[1] < 1e-12),
                second_reading=coded,
-               rule="smooth when neither the value nor the slope jumps where the branches meet",
+               rule="smooth when neither the value nor the slope jumps where the branches meet "
+                    "(the number: the larger of the two jumps, in absolute value; below 1e-12)",
                evidence="chapter 3, Smooth, facilitating differentiability",
-               evidence_ref="ch3-smooth"),
+               evidence_ref="ch3-smooth", quantity="other", better="lower", threshold=1e-12,
+               ours_value=jumps[0], second_value=jumps[1]),
         _claim(id="3.2-4", section="3.2", claim="AdaptoSwelliGauss is non-monotonic",
                kind="property", paper="non-monotonic",
                ours="falls to swish's minimum, rises to alpha, drops at the jump, peaks near "
                     f"x = {p['argmax']:.2f}, decays to 0",
-               verdict=property_verdict(not p["monotonic"]),
-               second_verdict=property_verdict(not c["monotonic"]),
+               verdict=property_verdict(turns[0] > 1e-12),
+               second_verdict=property_verdict(turns[1] > 1e-12),
                second_reading=coded,
-               rule="non-monotonic when the function both rises and falls on [-20, 20]",
-               evidence="chapter 3, Non-monotonic", evidence_ref="ch3-monotonic"),
+               rule="non-monotonic when the function both rises and falls on [-20, 20] (the "
+                    "number: the smaller of its largest rise and its largest fall between "
+                    "neighbouring points of the grid; above 1e-12)",
+               evidence="chapter 3, Non-monotonic", evidence_ref="ch3-monotonic",
+               quantity="other", better="higher", threshold=1e-12, ours_value=turns[0],
+               second_value=turns[1]),
     ]
     out.append(_noise_claim(noise))
     out.append(_claim(
@@ -88,6 +101,17 @@ def _shape_claims(noise: Optional[pd.DataFrame], parts_note: str) -> list:
     return out
 
 
+def _rise_and_fall(activation: str) -> float:
+    """The smaller of the largest rise and the largest fall of ``activation`` on
+    :func:`~uavstudy.prediction.shape_properties`' grid: above 1e-12 where it both rises and
+    falls."""
+    from ..prediction import get_activation
+
+    x = np.linspace(-20.0, 20.0, 200_001)
+    step = np.diff(np.asarray(get_activation(activation)(x), dtype=float))
+    return float(min(step.max(), -step.min()))
+
+
 def _noise_claim(noise: Optional[pd.DataFrame]) -> Claim:
     base = dict(id="3.2-5", section="3.2 (and 1)",
                 claim="The scaled and shifted Gaussian makes AdaptoSwelliGauss robust against "
@@ -97,7 +121,8 @@ def _noise_claim(noise: Optional[pd.DataFrame]) -> Claim:
                 rule="Elliott x Gaussian against Elliott alone, on the same noisy targets and "
                      "seeds: the increase of the clean-target test MSE over the same seed's "
                      "noise-free run must be smaller with the Gaussian, in the median and in "
-                     "80 % of the (noise level, seed) pairs",
+                     "80 % of the (noise level, seed) pairs (the numbers: the paired "
+                     "difference of the increases, m², with the Gaussian minus without)",
                 evidence="chapter 3, Mitigating the impact of noisy data points",
                 evidence_ref="ch3-noise")
     if noise is None or not len(noise):
@@ -139,6 +164,7 @@ def _noise_claim(noise: Optional[pd.DataFrame]) -> Claim:
     return _claim(**base, ours=f"the Gaussian lowers the increase in {main['share_better']:.0%} "
                                f"of {main['n']} pairs ({'; '.join(per_level)})",
                   verdict=main["verdict"], second_verdict=main["alternative_verdict"],
+                  **comparison_numbers(main, alt),
                   sensitivity_verdict=alt["verdict"],
                   sensitivity_reading=f"the clean-target test MSE itself, not its increase "
                                       f"over the noise-free run: lower with the Gaussian in "
@@ -153,7 +179,8 @@ def _alpha_claim(medians: Optional[pd.Series]) -> Claim:
                 second_reading="the authors' code: the switch is the median of the "
                                     "net-input matrix, which moves with the weights",
                 rule="not determinable: the paper gives no rule that adjusts alpha and reports "
-                     "one fixed value",
+                     "one fixed value (the second reading's number: how far the switch moves "
+                     "over the seeds, max minus min; above 1e-6)",
                 evidence="chapter 3, The authors' coded variants", evidence_ref="ch3-coded",
                 verdict=VERDICTS[2])
     if medians is None or not len(medians):
@@ -163,7 +190,9 @@ def _alpha_claim(medians: Optional[pd.Series]) -> Claim:
     return _claim(**base, ours=f"the median of the trained networks' net inputs, where the "
                                f"authors' code switches, is {medians.min():+.2f} to "
                                f"{medians.max():+.2f} over the seeds",
-                  second_verdict=property_verdict(moves > 1e-6))
+                  second_verdict=property_verdict(moves > 1e-6), quantity="other",
+                  better="higher", threshold=1e-6, second_value=moves,
+                  n_seeds=len(medians))
 
 
 def _hyperparameter_claims(sweeps: Optional[pd.DataFrame],
@@ -185,7 +214,7 @@ def _hyperparameter_claims(sweeps: Optional[pd.DataFrame],
     else:
         test = sweeps[sweeps["split"] == "test"]
         main = alt = True
-        words = []
+        words, parts = [], []
         for p, v0 in paper.items():
             sub = test[test["parameter"] == p]
             if sub.empty:
@@ -207,17 +236,32 @@ def _hyperparameter_claims(sweeps: Optional[pd.DataFrame],
                 r = comparison_verdict(col.to_numpy(), piv[c].to_numpy())
                 main &= r["verdict"] == VERDICTS[0]
                 alt &= r["alternative_verdict"] == VERDICTS[0]
+                parts.append(_claim(
+                    **{**base, "id": f"4.1-10/{p}-{c:g}",
+                       "claim": f"{p} = {v0:g} gives a lower test MSE than {p} = {c:g} (X)",
+                       "rule": f"the paired difference of the test MSEs, {p} = {v0:g} minus "
+                               f"{p} = {c:g}, m², below 0 in the median and in 80 % of the "
+                               f"seeds", "paper": f"{p} = {v0:g} works best"},
+                    level="part", part_of="4.1-10",
+                    ours=f"lower in {r['share_better']:.0%} of {r['n']} seeds",
+                    verdict=r["verdict"], second_verdict=r["alternative_verdict"],
+                    **comparison_numbers(r)))
+        base["rule"] += ": reproduced when every part is"
         out.append(_claim(**base, ours="; ".join(words), verdict=verdict(main),
                           second_verdict=verdict(alt)))
+        out += parts
     base = dict(id="4.1-11", section="4.1",
                 claim="These values are the median of the input to the activation functions",
                 kind="property", paper="0.5, 0.14, 0.5, 0.25 are the median of the input",
                 second_reading="alpha alone is that median (the authors' code switches at "
-                                    "the median of the net inputs)",
+                               "the median of the net inputs; the number: 1 when alpha lies "
+                               "outside the range, 0 inside)",
                 rule="each value within the 5-95 % range over seeds of the median hidden net "
-                     "input of the trained networks (the formula, axis X); three different "
-                     "numbers cannot all be one median",
-                evidence="chapter 3, The median of the input", evidence_ref="ch3-median")
+                     "input of the trained networks (the formula, axis X) (the number: how "
+                     "many of the four lie outside it; below 1)",
+                evidence="chapter 3, The median of the input", evidence_ref="ch3-median",
+                quantity="count", better="lower", threshold=1.0,
+                note="three different numbers cannot all be one median, whatever the range")
     if medians is None or not len(medians):
         out.append(_claim(**base, ours="no trained networks measured", verdict=VERDICTS[2],
                           second_verdict=VERDICTS[2]))
@@ -227,9 +271,12 @@ def _hyperparameter_claims(sweeps: Optional[pd.DataFrame],
         def inside(v):
             return lo <= v <= hi
 
+        outside = sum(not inside(v) for v in paper.values())
         out.append(_claim(**base, ours=f"the median net input is {lo:+.2f} to {hi:+.2f} over "
                                        f"{len(medians)} seeds",
-                          verdict=property_verdict(len(set(paper.values())) == 1
-                                                   and all(inside(v) for v in paper.values())),
-                          second_verdict=property_verdict(inside(paper["alpha"]))))
+                          verdict=property_verdict(outside == 0),
+                          second_verdict=property_verdict(inside(paper["alpha"])),
+                          ours_value=float(outside),
+                          second_value=float(not inside(paper["alpha"])),
+                          ours_low=float(lo), ours_high=float(hi), n_seeds=len(medians)))
     return out

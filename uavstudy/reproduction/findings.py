@@ -1,7 +1,8 @@
 """The study's findings beyond the paper, and the headline record the book's front page shows.
 
-Beyond the paper. Chapters 5-7 (the take-off planner, the schedules as flown,
-the scaling study) each write ``data/results/NN_findings.json``::
+Beyond the paper. Every chapter beyond the paper (today 5-7: the take-off
+planner, the schedules as flown, the scaling study) writes
+``data/results/NN_findings.json``, ``NN`` its number::
 
     {"chapter": "notebooks/NN_name.ipynb",
      "findings": [{"id", "contribution", "paper_claim", "title", "statement", "rule",
@@ -12,7 +13,7 @@ the scaling study) each write ``data/results/NN_findings.json``::
 table, never an error), :func:`findings_markdown` shows them, and
 :func:`beside_claims` puts those with a ``paper_claim`` beside that claim's
 verdict (the paper's safety claim as flown, for example). The verdict
-chapter (8) calls them; the lead re-executes it when new files arrive.
+chapter (8) calls them, and shows whatever such files exist when it runs.
 
 :func:`write_summary_findings` writes ``data/results/findings.json``, the record
 the introduction's box renders: the claims' verdict counts (those that hold by
@@ -78,7 +79,7 @@ def _finding(raw, where: str) -> dict:
     return out
 
 
-def read_findings(folder, pattern: str = "0[5-7]_findings.json") -> pd.DataFrame:
+def read_findings(folder, pattern: str = "[0-9][0-9]_findings.json") -> pd.DataFrame:
     """Every finding of the chapters beyond the paper whose file exists in ``folder``.
 
     Parameters
@@ -86,7 +87,8 @@ def read_findings(folder, pattern: str = "0[5-7]_findings.json") -> pd.DataFrame
     folder : path
         Where the chapters write their records (``data/results``).
     pattern : str
-        The files' glob pattern (chapters 5-7).
+        The files' glob pattern: by default every chapter's ``NN_findings.json``,
+        whatever its number.
 
     Returns
     -------

@@ -17,83 +17,31 @@ of ours (inside our 5-95 % range) for every other count; the median alone for
 a comparison; Spearman's rho for a ranking. Continuous time, for straight
 flight between samples, the pads left out of every check (``airborne_only``)
 and the study's flyable padding are labelled sensitivity readings, in a
-column of their own.
+column of their own, with their numbers beside them.
+
+Claim 1-2 (the limit against unlimited avoidance) is read, as every claim, in
+the paper's setting, with the pads in; there standard avoidance cannot end, so
+:func:`~uavstudy.reproduction.icdab_evidence` runs both avoidances on every swarm of the record and
+measures the paths where the unlimited one stops at its budget.
 """
 from __future__ import annotations
-
-from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 
-from .._checks import InputError
 from ..paper import ICDAB_RESULTS, safe_distance_table
 from .._stats import observed_range
 from .policy import VERDICTS, comparison_verdict, property_verdict, ranking_verdict
-from .policy import spearman_interval, value_verdict, verdict
+from .policy import best_of, spearman_interval, value_verdict, verdict
 from ._claims import _ordinal
-from .table import Claim
+from .swarm_evidence import IcdabEvidence
+from .table import Claim, comparison_numbers
 
-__all__ = ["IcdabEvidence", "icdab_claims", "icdab_evidence"]
+__all__ = ["icdab_claims"]
 
 _CH4 = "doc:/notebooks/04_icdab_safe_radius"
 _FLY = "flyable-avoidance"
 _LIMIT = "ch4-limit-unlimited"
-
-
-@dataclass
-class IcdabEvidence:
-    """What the ICDAB claims rest on: chapter 4's records and a few counts made here."""
-
-    seeds: pd.DataFrame             # one row per swarm (icdab_seeds.csv)
-    strategies: pd.DataFrame        # the take-off table of one swarm (icdab_strategies.csv)
-    authors_list: np.ndarray        # the authors' list count at their threshold, per swarm
-    converged: bool                 # modified avoidance ended on swarm 0
-    authors_file_list: int | None = None
-    parameters: dict = field(default_factory=dict)
-
-    def column(self, name: str) -> np.ndarray:
-        """One measure over the swarms (a column of the seeds record)."""
-        if name not in self.seeds.columns:
-            raise InputError(f"chapter 4's record has no column {name!r}")
-        return self.seeds[name].to_numpy(dtype=float)
-
-
-def icdab_evidence(seeds: pd.DataFrame, strategies: pd.DataFrame, authors=None, *,
-                   authors_threshold: float = 0.5) -> IcdabEvidence:
-    """Read chapter 4's records and add what they do not hold.
-
-    The authors' list rule at their threshold is counted here on every swarm of
-    the record (drawn again from its seed), and on the authors' file where
-    given; modified avoidance is run once, on swarm 0, to see that it ends.
-    """
-    from ..data.swarm import generate_swarm
-    from ..icdab import SafetyParams, Swarm, detect_collisions, run_icdab
-
-    if seeds.empty:
-        raise InputError("chapter 4's record of swarms is empty")
-    first = seeds.iloc[0]
-    radius = float(first["collision_radius"])
-    lists = []
-    for row in seeds.itertuples():
-        swarm = generate_swarm(int(row.n_uavs), seed=int(row.seed), generator=row.generator)
-        lists.append(detect_collisions(swarm, threshold=authors_threshold,
-                                       time_model="samples").list_count)
-    swarm0 = generate_swarm(int(first["n_uavs"]), seed=int(first["seed"]),
-                            generator=first["generator"])
-    safety = SafetyParams(radius, float(first["safe_distance"]))
-    run = run_icdab(Swarm(swarm0, safety), limit=int(first["limit"]), verify=False)
-    auth = None
-    if authors is not None:
-        auth = detect_collisions(authors, threshold=authors_threshold,
-                                 time_model="samples").list_count
-    return IcdabEvidence(seeds.reset_index(drop=True), strategies, np.asarray(lists, float),
-                         bool(run.avoidance.converged), auth,
-                         {"collision_radius": radius,
-                          "safe_distance": float(first["safe_distance"]),
-                          "limit": int(first["limit"]), "authors_threshold": authors_threshold,
-                          "standard_budget": int(first["standard_budget"]),
-                          "n_swarms": len(seeds)})
 
 
 def _range(v, digits: int | None = None) -> str:
@@ -101,6 +49,12 @@ def _range(v, digits: int | None = None) -> str:
     med, lo, hi = observed_range(v)
     f = (lambda x: f"{x:g}") if digits is None else (lambda x: f"{x:.{digits}f}")
     return f"{f(med)} [{f(lo)}, {f(hi)}]"
+
+
+def _diff(c: dict, digits: int | None = None) -> str:
+    """A comparison's paired differences as median [5th, 95th percentile]."""
+    f = (lambda x: f"{x:g}") if digits is None else (lambda x: f"{x:.{digits}f}")
+    return f"{f(c['median_difference'])} [{f(c['low_difference'])}, {f(c['high_difference'])}]"
 
 
 def _numbers(paper, main, second=None) -> dict:
@@ -114,7 +68,7 @@ def _numbers(paper, main, second=None) -> dict:
 
 
 def _count(ev, id, section, claim, paper, main, *, rule, evidence, note="", second=None,
-           sensitivity=None, level="claim", ours_words="over {n} swarms"):
+           sensitivity=None, level="claim", ours_words="over {n} swarms", part_of=""):
     """A count over the swarms by the ``value`` rule.
 
     ``second`` is ``(words, values)`` for a count whose rule the text leaves open
@@ -131,9 +85,12 @@ def _count(ev, id, section, claim, paper, main, *, rule, evidence, note="", seco
         second_reading = f"{second[0]}: {_range(second[1])}"
     sens = {}
     if sensitivity is not None:
+        med, lo, hi = observed_range(sensitivity[1])
         sens = {"sensitivity_verdict": value_verdict(paper, sensitivity[1], "count")["verdict"],
-                "sensitivity_reading": f"{sensitivity[0]}: {_range(sensitivity[1])}"}
+                "sensitivity_reading": f"{sensitivity[0]}: {_range(sensitivity[1])}",
+                "sensitivity_median": med, "sensitivity_low": lo, "sensitivity_high": hi}
     return Claim(id=id, section=section, claim=claim, kind="value", level=level,
+                 part_of=part_of,
                  paper=f"{paper:g}",
                  ours=f"{_range(main)} " + ours_words.format(n=len(main)),
                  verdict=v["verdict"], second_verdict=second_verdict,
@@ -177,9 +134,13 @@ def icdab_claims(ev: IcdabEvidence) -> list:
              f"{p['standard_budget']}",
         verdict=m["verdict"], second_verdict=m["alternative_verdict"],
         second_reading="the median alone",
-        rule=f"fewer manipulations with the limit than without it, paired over {swarms}",
-        evidence="chapter 4, Modified avoidance", evidence_ref=_CH4))
-    claims.append(_convoluted(ev))
+        rule=f"fewer manipulations with the limit than without it (standard avoidance stops "
+             f"at its budget), paired over {swarms}: the paired difference of the "
+             f"manipulations, limit minus unlimited, below 0 in the median and in 80 % of the "
+             f"swarms",
+        evidence="chapter 4, Modified avoidance", evidence_ref=_CH4,
+        **comparison_numbers(m)))
+    claims += _convoluted(ev)
     claims.append(_takeoff(ev))
     # --- section 4.2 --------------------------------------------------------------------------
     at = p["authors_threshold"]
@@ -214,11 +175,15 @@ def icdab_claims(ev: IcdabEvidence) -> list:
         verdict=property_verdict(bool(np.all(unremovable > 0))),
         second_verdict=property_verdict(not bool(np.all(conv == 1))),
         second_reading="the pad collisions taken out: the loop is theirs, not the "
-                       "algorithm's",
+                       "algorithm's (the number: the swarms on which standard avoidance "
+                       "does not end without them)",
         rule="standard avoidance cannot end: some pair collides where no padding reaches, "
-             f"on each of the {swarms}",
+             f"on each of the {swarms} (the number: the fewest such pairs on any swarm, "
+             f"above 0)",
         evidence="chapter 4, Standard avoidance never ends -- because of the pads",
-        evidence_ref=_CH4))
+        evidence_ref=_CH4, quantity="count", better="higher", threshold=0.0,
+        ours_value=float(unremovable.min()), second_value=float(np.sum(conv != 1)),
+        n_seeds=n))
     claims.append(Claim(
         id="4.2-3", section="4.2", claim="Modified avoidance (at most ten manipulations per "
                                          "UAV) converges",
@@ -226,8 +191,11 @@ def icdab_claims(ev: IcdabEvidence) -> list:
         ours="it ends on swarm 0 (each UAV's manipulations are bounded)",
         verdict=property_verdict(ev.converged), second_verdict=property_verdict(ev.converged),
         second_reading="none: it ends or not",
-        rule="the modified mode ends with every remaining collision on the batching list",
-        evidence="chapter 4, Modified avoidance", evidence_ref=_CH4))
+        rule="the modified mode ends with every remaining collision on the batching list "
+             "(the number: 1 when it ended on swarm 0, 0 when not; above 0)",
+        evidence="chapter 4, Modified avoidance", evidence_ref=_CH4, quantity="count",
+        better="higher", threshold=0.0, ours_value=float(ev.converged),
+        second_value=float(ev.converged), n_seeds=1))
     claims.append(_count(
         ev, "4.2-4", "4.2", "Modified avoidance leaves 41 possible collisions (safe distance 0.5)",
         ICDAB_RESULTS["collisions_after_modified_avoidance_text"],
@@ -251,11 +219,14 @@ def icdab_claims(ev: IcdabEvidence) -> list:
              f"collisions at its delay on {int(safe.sum())} of {n}",
         verdict=property_verdict(bool(np.all(conflict == 0))),
         second_verdict=property_verdict(bool(np.all(safe == 1))),
-        second_reading="the whole time-shifted schedule, not only each batch",
+        second_reading="the whole time-shifted schedule, not only each batch (the number: "
+                       "the swarms whose schedule is not free of collisions at its delay)",
         rule="no colliding pair inside any batch, at the samples (the paper's rule), on each "
-             f"of the {swarms}",
+             f"of the {swarms} (the number: the most such pairs on any swarm, below 1)",
         evidence="chapter 4, Batching, and a schedule checked in continuous time",
-        evidence_ref=_CH4))
+        evidence_ref=_CH4, quantity="count", better="lower", threshold=1.0,
+        ours_value=float(conflict.max()), second_value=float(np.sum(safe != 1)),
+        n_seeds=n))
     for cid, name, key, rec in (
             ("4.2-6", "batches before ICDAB (standard batching)", "batches_before",
              "batches_before"),
@@ -272,64 +243,118 @@ def icdab_claims(ev: IcdabEvidence) -> list:
                                       "avoidance"))
     before, after = col("t8/batches_before/samples"), col("t8/batches_after/samples")
     lb, la = col("t8/largest_before/samples"), col("t8/largest_after/samples")
-    main, second = _both(comparison_verdict(after, before),
-                         comparison_verdict(la, lb, "higher"))
-    lin, _ = _both(comparison_verdict(col("t8/batches_after/linear"),
-                                      col("t8/batches_before/linear")),
-                   comparison_verdict(col("t8/largest_after/linear"),
-                                      col("t8/largest_before/linear"), "higher"))
+    fewer = comparison_verdict(after, before)
+    larger = comparison_verdict(la, lb, "higher")
+    fewer_lin = comparison_verdict(col("t8/batches_after/linear"),
+                                   col("t8/batches_before/linear"))
+    larger_lin = comparison_verdict(col("t8/largest_after/linear"),
+                                    col("t8/largest_before/linear"), "higher")
+    main, second = _both(fewer, larger)
+    lin, _ = _both(fewer_lin, larger_lin)
+    base = dict(section="4.2", kind="comparison", second_reading="the median alone",
+                evidence="chapter 4, Table 8: before and after collision avoidance",
+                evidence_ref=_CH4)
     claims.append(Claim(
-        id="4.2-10", section="4.2", claim="ICDAB reduces the number of batches (7 to 5) and "
-                                          "raises the largest batch (38 to 315)",
-        kind="comparison", paper="7 to 5; 38 to 315",
+        id="4.2-10", claim="ICDAB reduces the number of batches (7 to 5) and "
+                           "raises the largest batch (38 to 315)",
+        paper="7 to 5; 38 to 315",
         ours=f"{_range(before)} to {_range(after)} batches; largest {_range(lb)} to "
              f"{_range(la)} (medians [5-95 %] over {swarms})",
-        verdict=main, second_verdict=second, second_reading="the median alone",
+        verdict=main, second_verdict=second,
         sensitivity_verdict=lin, sensitivity_reading="in continuous time",
         rule="fewer batches and a larger largest batch after ICDAB than with the standard "
-             f"batching, each paired over {swarms} (median and 80 %)",
-        evidence="chapter 4, Table 8: before and after collision avoidance",
-        evidence_ref=_CH4))
+             f"batching, each paired over {swarms} (median and 80 %): reproduced when both "
+             f"parts are", **base))
+    for suffix, words, c, c_lin in (
+            ("batches", "fewer batches after ICDAB than with the standard batching", fewer,
+             fewer_lin),
+            ("largest", "a larger largest batch after ICDAB than with the standard batching",
+             larger, larger_lin)):
+        claims.append(Claim(
+            id=f"4.2-10/{suffix}", level="part", part_of="4.2-10", claim=words,
+            paper="7 to 5" if suffix == "batches" else "38 to 315",
+            ours=f"after minus before: {_diff(c)}, better in "
+                 f"{c['share_better']:.0%} of the {n} swarms",
+            verdict=c["verdict"], second_verdict=c["alternative_verdict"],
+            sensitivity_verdict=c_lin["verdict"], sensitivity_reading="in continuous time",
+            rule=f"the paired difference after minus before, "
+                 f"{'below' if c['better'] == 'lower' else 'above'} 0 in the median and in "
+                 f"80 % of the swarms", **comparison_numbers(c, c_lin), **base))
     claims += _table9(ev)
     return claims
 
 
-def _convoluted(ev: IcdabEvidence) -> Claim:
-    """Claim 1-2: the limit against unlimited avoidance, on the airborne collisions."""
+def _convoluted(ev: IcdabEvidence) -> list:
+    """Claim 1-2: the limit against unlimited avoidance, with the pads in, and its two parts.
+
+    In the paper's setting (the pads in) standard avoidance cannot end (claim 4.2-2):
+    its paths are those at its budget, measured by :func:`icdab_evidence`. The pads
+    left out of every check, where unlimited avoidance ends, is the sensitivity
+    reading (chapter 4's record).
+    """
     col, n = ev.column, ev.parameters["n_swarms"]
     g = "limit_vs_unlimited"
-    lifts = {m: col(f"{g}/{m}/max_lifts_per_uav") for m in ("modified", "unlimited")}
-    path = {m: col(f"{g}/{m}/path_increase_total_m") for m in ("modified", "unlimited")}
+    budget = ev.parameters["standard_budget"]
+    measures = (("lifts", "max_lifts_per_uav", "lifts stacked on the most-lifted UAV", None,
+                 "fewer lifts stacked on the most-lifted UAV"),
+                ("path", "path_increase_total_m", "path length added, m", 0,
+                 "less path length added"))
+    parts, results, shown = [], [], []
+    for suffix, key, words, digits, fewer in measures:
+        main = comparison_verdict(ev.pads_in["modified"][key], ev.pads_in["unlimited"][key])
+        air = {m: col(f"{g}/{m}/{key}") for m in ("modified", "unlimited")}
+        sens = comparison_verdict(air["modified"], air["unlimited"])
+        results.append((main, sens))
+        shown.append(f"{words}: {_range(ev.pads_in['modified'][key], digits)} with the limit "
+                     f"against {_range(ev.pads_in['unlimited'][key], digits)} without it")
+        parts.append(Claim(
+            id=f"1-2/{suffix}", section="abstract, 1", level="part", part_of="1-2",
+            by_construction=True,
+            claim=f"with the limit, {fewer} than without it",
+            kind="comparison", paper="paths kept simpler by the limit than without it",
+            ours=f"limit minus unlimited: {_diff(main, digits)}, with the pads in; "
+                 f"{_diff(sens, digits)} with the pads left out",
+            verdict=main["verdict"], second_verdict=main["alternative_verdict"],
+            second_reading="the median alone",
+            sensitivity_verdict=sens["verdict"],
+            sensitivity_reading=f"the pads left out of every check (airborne_only), where "
+                                f"unlimited avoidance ends: {_range(air['modified'], digits)} "
+                                f"against {_range(air['unlimited'], digits)}",
+            rule=f"the paired difference, limit minus unlimited (at its budget of {budget} "
+                 f"manipulations), below 0 in the median and in 80 % of the {n} swarms",
+            evidence="chapter 4, The limit against unlimited avoidance", evidence_ref=_LIMIT,
+            **comparison_numbers(main, sens)))
+    (m_l, s_l), (m_p, s_p) = results
+    main, second = _both(m_l, m_p)
+    sens, _ = _both(s_l, s_p)
+    tri = col("flyability/triangle/share_unflyable")
     fly = {m: col(f"{g}/{m}/share_unflyable") for m in ("modified", "unlimited")}
     beside = col(f"{g}/modified/unflyable_beside_pads")
-    c_lifts = comparison_verdict(lifts["modified"], lifts["unlimited"])
-    c_path = comparison_verdict(path["modified"], path["unlimited"])
-    main, second = _both(c_lifts, c_path)
-    tri = col("flyability/triangle/share_unflyable")
-    return Claim(
+    claim = Claim(
         id="1-2", section="abstract, 1",
         claim="The manipulation limit avoids overly convoluted paths (compared with unlimited "
               "avoidance)",
         kind="comparison", paper="paths kept simpler by the limit than without it",
-        ours=f"on the airborne collisions (the pads left out, where unlimited avoidance "
-             f"ends): at most {_range(lifts['modified'])} lifts stacked on one UAV with the "
-             f"limit against {_range(lifts['unlimited'])} without it; added path "
-             f"{_range(path['modified'], 0)} m against {_range(path['unlimited'], 0)} m; "
-             f"fewer in {c_lifts['share_better']:.0%} and {c_path['share_better']:.0%} of "
-             f"the {n} swarms",
+        ours=f"with the pads in, where unlimited avoidance cannot end and stops at its "
+             f"budget of {budget} manipulations: {shown[0]}; {shown[1]}; fewer in "
+             f"{m_l['share_better']:.0%} and {m_p['share_better']:.0%} of the {n} swarms",
         verdict=main, second_verdict=second, second_reading="the median alone",
-        sensitivity_verdict=property_verdict(bool(np.all(tri == 0))),
-        sensitivity_reading=f"the flight model's limits (every avoided path flyable): "
-                            f"{np.median(tri):.0%} of the UAVs break them with the pads in, "
-                            f"{np.median(fly['modified']):.0%} with the pads left out "
-                            f"(unlimited: {np.median(fly['unlimited']):.0%}), "
-                            f"{np.median(beside):.0%} of those with a lift beside a pad",
+        sensitivity_verdict=sens,
+        sensitivity_reading=f"the pads left out of every check (airborne_only), where "
+                            f"unlimited avoidance ends on every swarm: fewer lifts and less "
+                            f"added path with the limit in {s_l['share_better']:.0%} and "
+                            f"{s_p['share_better']:.0%} of the swarms",
         rule="with the limit, fewer lifts stacked on the most-lifted UAV and less added path "
              "length than standard (unlimited) avoidance, each paired over the swarms "
-             "(median and 80 %), on the airborne collisions",
+             "(median and 80 %), in the paper's setting, the pads in: reproduced when both "
+             "parts are",
         evidence="chapter 4, The limit against unlimited avoidance", evidence_ref=_LIMIT,
-        note="most of the breaks of the flight limits are lifts stacked on the samples beside "
-             "the pads, where a UAV is still slow")
+        note=f"the flight model's limits (every avoided path flyable), beside the verdict: "
+             f"{np.median(tri):.0%} of the UAVs break them with the pads in, "
+             f"{np.median(fly['modified']):.0%} with the pads left out (unlimited: "
+             f"{np.median(fly['unlimited']):.0%}), {np.median(beside):.0%} of those with a "
+             f"lift beside a pad, where a UAV is still slow")
+    return [claim, *parts]
 
 
 def _takeoff(ev: IcdabEvidence) -> Claim:
@@ -364,11 +389,14 @@ def _takeoff(ev: IcdabEvidence) -> Claim:
         second_reading="the median alone",
         sensitivity_verdict=smooth["verdict"],
         sensitivity_reading=f"the study's flyable (smooth) padding in place of the paper's "
-                            f"triangle: shorter on {smooth['share_better']:.0%} of the swarms",
+                            f"triangle: shorter on {smooth['share_better']:.0%} of the swarms "
+                            f"(paired difference {_diff(smooth)} s)",
         rule="ICDAB's take-off makespan shorter than the standard batching's, each at its "
              "smallest delay that keeps the whole schedule free of collisions in continuous "
-             f"time, paired over {n} swarms (median and 80 %)",
+             f"time, paired over {n} swarms: the difference, ICDAB minus standard, in "
+             f"seconds, below 0 in the median and in 80 % of the swarms",
         evidence="chapter 4, Take-off time as the outcome", evidence_ref=_CH4,
+        **comparison_numbers(tri, smooth),
         note="the triangle's lifts need a longer delay between batches: they cross more of "
              "the other batches' paths; fewer batches is a shorter take-off only at a fixed "
              f"delay (fewer batches on {fewer['share_better']:.0%} of the swarms)")
@@ -387,10 +415,11 @@ def _table9(ev: IcdabEvidence) -> list:
         counts = {"main": 0, "second": 0, "pads left out": 0}
         air = ", ".join(f"{np.median(col(f't9_airborne/{d:g}/{rec}/samples')):g}"
                         for d in paper.index)
+        parent = f"4.2-{11 + len(claims)}"
         for d in paper.index:
             c = _count(ev, f"4.2-T9-{d:g}-{short}", "4.2, Table 9",
                        f"Table 9 at safe distance {d:g} m: {words}", paper.loc[d, pcol],
-                       col(f"t9/{d:g}/{rec}/samples"), level="table cell",
+                       col(f"t9/{d:g}/{rec}/samples"), level="table cell", part_of=parent,
                        ours_words="at the samples",
                        sensitivity=("the pads left out of every check (airborne_only), at "
                                     "the samples", col(f"t9_airborne/{d:g}/{rec}/samples")),
@@ -403,7 +432,7 @@ def _table9(ev: IcdabEvidence) -> list:
             counts["pads left out"] += c.sensitivity_verdict == VERDICTS[0]
             cells.append(c)
         claims.append(Claim(
-            id=f"4.2-{11 + len(claims)}", section="4.2, Table 9",
+            id=parent, section="4.2, Table 9",
             claim=f"Table 9: {words} at the eight safe distances", kind="value",
             quantity="other", paper="8 values", ours=f"{counts['main']} of 8 reproduced",
             verdict=verdict(counts["main"] == 8), second_verdict=verdict(counts["second"] == 8),
@@ -414,45 +443,66 @@ def _table9(ev: IcdabEvidence) -> list:
                                 f"{paper.index.min():g} to {paper.index.max():g} m)",
             rule="reproduced when every cell is (the cells are listed below)",
             evidence="chapter 4, Table 9: the safe distance", evidence_ref=_CH4))
-    claims.append(_optimum(ev, paper))
+    claims += _optimum(ev, paper)
     claims.append(_cascade(ev, paper))
     return claims + cells
 
 
-def _optimum(ev: IcdabEvidence, paper: pd.DataFrame) -> Claim:
-    """Claim 4.2-14: the safe distance with the fewest collisions left, and the U shape."""
+def _optimum(ev: IcdabEvidence, paper: pd.DataFrame) -> list:
+    """Claim 4.2-14: the safe distance with the fewest collisions left, and the U shape.
+
+    Returns the claim and its ranked items, one part per safe distance.
+    """
     col, n = ev.column, ev.parameters["n_swarms"]
 
     def medians(group):
-        return {d: float(np.median(col(f"{group}/{d:g}/pairs_after_avoidance/samples")))
-                for d in paper.index}
+        return pd.Series({d: float(np.median(col(f"{group}/{d:g}/pairs_after_avoidance/"
+                                                 f"samples"))) for d in paper.index})
 
     med, air = medians("t9"), medians("t9_airborne")
     per_seed = pd.DataFrame({d: col(f"t9/{d:g}/pairs_after_avoidance/samples")
                              for d in paper.index})
     rho = spearman_interval(per_seed, paper["paper_collisions"].astype(float))
-    best_p = paper["paper_collisions"].idxmin()
-    best, best_a = min(med, key=med.get), min(air, key=air.get)
-    falls = int(np.sum(np.diff([air[d] for d in paper.index]) < 0))
-    return Claim(
-        id="4.2-14", section="4.2, Table 9",
+    best_p = best_of(paper["paper_collisions"].astype(float), 1, measure="count")
+    best, best_a = best_of(med, 1, measure="count"), best_of(air, 1, measure="count")
+    falls = int(np.sum(np.diff(air.to_numpy()) < 0))
+    main, sens = ranking_verdict(best, best_p), ranking_verdict(best_a, best_p)
+    words = dict(section="4.2, Table 9", kind="ranking", second_verdict=rho["verdict"],
+                 sensitivity_verdict=sens, evidence="chapter 4, Table 9: the safe distance",
+                 evidence_ref=_CH4)
+    claim = Claim(
+        id="4.2-14",
         claim="Increasing the safe distance first improves every outcome, with the optimum "
               "at 2.3 m, then reverses",
-        kind="ranking", paper=f"fewest collisions at {best_p:g} m",
-        ours=f"fewest pairs left (median over {n} swarms) at {best:g} m; "
-             f"{min(med.values()):g} to {max(med.values()):g} over the eight distances",
-        verdict=ranking_verdict([best], [best_p]), second_verdict=rho["verdict"],
+        paper=f"fewest collisions at {', '.join(f'{d:g}' for d in best_p)} m",
+        ours=f"fewest pairs left (median over {n} swarms) at "
+             f"{', '.join(f'{d:g}' for d in best)} m; {med.min():g} to {med.max():g} over "
+             f"the eight distances",
+        verdict=main,
         second_reading=f"Spearman's rho of our ranking of the eight safe distances with the "
                        f"paper's: {rho['rho']:+.2f} [{rho['low']:+.2f}, {rho['high']:+.2f}] "
                        f"(95 % bootstrap interval over the swarms)",
-        sensitivity_verdict=ranking_verdict([best_a], [best_p]),
-        sensitivity_reading=f"the pads left out of every check: fewest at {best_a:g} m, "
-                            f"from {air[paper.index.min()]:g} at {paper.index.min():g} m "
-                            f"to {air[paper.index.max()]:g} at {paper.index.max():g} m, "
+        sensitivity_reading=f"the pads left out of every check: fewest at "
+                            f"{', '.join(f'{d:g}' for d in best_a)} m, "
+                            f"from {air.iloc[0]:g} at {paper.index.min():g} m "
+                            f"to {air.iloc[-1]:g} at {paper.index.max():g} m, "
                             f"lower at {falls} of the {len(air) - 1} steps",
-        rule="the safe distance with the fewest collisions left (median over the swarms) is "
-             "the paper's",
-        evidence="chapter 4, Table 9: the safe distance", evidence_ref=_CH4)
+        rule="the safe distance with the fewest collisions left (median over the swarms, "
+             "ties kept) is the paper's (its parts rank the eight distances)",
+        quantity="count", better="lower", threshold=1.0, n_seeds=n,
+        second_median=rho["rho"], second_low=rho["low"], second_high=rho["high"], **words)
+    parts = [Claim(
+        id=f"4.2-14/{d:g}", level="part", part_of="4.2-14",
+        claim=f"collisions left after avoidance at safe distance {d:g} m",
+        paper=f"{paper.loc[d, 'paper_collisions']:g}",
+        ours=f"{_range(col(f't9/{d:g}/pairs_after_avoidance/samples'))} pairs",
+        verdict=main, second_reading="the ranking's", quantity="count", better="lower",
+        paper_value=float(paper.loc[d, "paper_collisions"]), ours_median=float(med[d]),
+        n_seeds=n, sensitivity_reading="the pads left out of every check",
+        sensitivity_median=float(air[d]),
+        rule="a ranked item: the median over the swarms; it carries its ranking's verdicts",
+        **words) for d in paper.index]
+    return [claim, *parts]
 
 
 def _cascade(ev: IcdabEvidence, paper: pd.DataFrame) -> Claim:
@@ -480,7 +530,9 @@ def _cascade(ev: IcdabEvidence, paper: pd.DataFrame) -> Claim:
                             f"{_range(a_hi)} at {hi:g} m, more in "
                             f"{grow_a['share_better']:.0%} of the swarms",
         rule=f"more cascade manipulations at {hi:g} m than at {lo:g} m (the ends of Table 9), "
-             f"paired over the swarms (median and 80 %)",
+             f"paired over the swarms: the difference, {hi:g} m minus {lo:g} m, above 0 in "
+             f"the median and in 80 % of the swarms",
         evidence="chapter 4, The cascade, counted", evidence_ref=_CH4,
+        **comparison_numbers(grow, grow_a),
         note=f"pairs colliding after avoidance that did not before: {_range(p_lo)} at "
              f"{lo:g} m, {_range(p_hi)} at {hi:g} m")

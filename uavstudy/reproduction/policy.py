@@ -38,18 +38,21 @@ Kinds of claim and their rules (:data:`POLICY` holds them as data,
 The second reading, fixed by kind and never chosen after the fact:
 
 * a value over seeds: the paper's single run read as one draw of ours,
-  reproduced when it lies within our 5-95 % range (the tolerance of the
-  median is dropped); for a SMAPE, the literal formula with the near-zero
-  terms kept, by the main rule;
-* a count whose counting rule or threshold the paper's text leaves open: the
-  authors' coded rule and threshold, by the main rule;
-* a comparison: the median alone;
+  reproduced when it lies within our 5-95 % range (the median's tolerance
+  dropped; an MSE below the training resolution read as it); where the row
+  gives other numbers for it, the main rule on those (a SMAPE's literal
+  formula, near-zero terms kept, with the check for an accidental agreement;
+  a count whose rule the text leaves open, the authors' rule and threshold);
+* a comparison: the median alone (its side of 0, whatever the share);
 * a ranking: Spearman's rho between our ranking and the paper's, with a
   bootstrap interval over the seeds (:func:`spearman_interval`); reproduced
-  when the interval lies above 0;
+  when the interval's lower end is above 0;
 * a property: the other reading the row names (the authors' coded variant,
-  the other time model);
+  the other time model), by the same test on its own number;
 * a claim that only the authors' dataset can decide: that dataset.
+
+A claim made of parts (several quantities compared, several cells) is
+reproduced, by each reading, when every part is.
 
 Tolerances (:data:`TOLERANCES`): an MSE within a factor of 10 (one decade),
 a percentage within a factor of 2, a count within 10 % (for counts below 10
@@ -140,6 +143,10 @@ KINDS = ("value", "comparison", "ranking", "property")
 BY_CONSTRUCTION = {
     "1-1": "the limit caps every UAV's manipulations while standard avoidance runs to its "
            "budget, so fewer manipulations follows from the setting, not from a measurement",
+    "1-2": "with the pads in, standard avoidance cannot end (claim 4.2-2) and stacks lifts on "
+           "the UAVs of the pad pairs until its budget, while the limit caps every UAV's, so "
+           "fewer lifts and shorter paths follow from the setting; the measurement is the "
+           "sensitivity reading with the pads left out, where unlimited avoidance ends",
     "4-2": "the study's generator draws from the stated ranges, so they hold by construction",
     "4.2-3": "each UAV's manipulations are bounded by the limit, so modified avoidance ends by "
              "construction",
@@ -168,31 +175,42 @@ POLICY = {
                  f"below the training resolution of {TRAINING_RESOLUTION_M2:.0e} m² "
                  f"counts as {TRAINING_RESOLUTION_M2:.0e}, and where the paper's value and "
                  "our median are both below it the cell is not determinable",
-        "second reading": "the paper's single run as one draw of ours: inside our 5-95 % range; "
-                          "for a SMAPE the literal formula, near-zero terms kept; for a count "
-                          "whose rule the text leaves open, the authors' coded rule and "
-                          "threshold",
+        "second reading": "the paper's single run as one draw of ours: reproduced when the "
+                          "paper's value lies inside our 5-95 % range, the median's tolerance "
+                          "dropped (an MSE below the training resolution read as it, and not "
+                          "determinable where the main rule is); where the row carries other "
+                          "numbers for it (second_median, second_low, second_high: for a "
+                          "SMAPE the literal formula with the near-zero terms kept, for a "
+                          "count whose rule the text leaves open the authors' coded rule and "
+                          "threshold), the main rule itself, range and tolerance (and for a "
+                          "SMAPE the check for an accidental agreement), on those numbers",
     },
     "comparison": {
         "compared": "A against B on the same seeds or swarms (paired)",
         "tolerance": "none: a strict improvement",
         "seeds": f"reproduced when A is better in the median of the paired differences and in "
-                 f"at least {MAJORITY:.0%} of the pairs",
-        "second reading": "the median alone",
+                 f"at least {MAJORITY:.0%} of the pairs (ties count as not better); a claim "
+                 f"that compares several quantities is reproduced when every one is",
+        "second reading": "the median alone: reproduced when the median of the paired "
+                          "differences is on A's better side of 0, whatever the share",
     },
     "ranking": {
         "compared": "our best activations by median against the ones the paper names",
         "tolerance": "the same set; MSEs below the training resolution tie",
         "seeds": "medians over the seeds; Spearman's rho between the two rankings, with a "
                  "bootstrap interval over the seeds",
-        "second reading": "rho's 95 % bootstrap interval lies above 0",
+        "second reading": "Spearman's rho between our ranking and the paper's: reproduced when "
+                          "the lower end of its 95 % bootstrap interval over the seeds is "
+                          "above 0",
     },
     "property": {
-        "compared": "the property, tested as the claim's row states",
+        "compared": "the property, tested as the claim's row states: one number against a "
+                    "threshold",
         "tolerance": "none",
-        "seeds": "not applicable (a property of a function or an algorithm)",
+        "seeds": "not applicable (a property of a function or an algorithm); where swarms "
+                 "enter, the number is taken over all of them (the fewest, the most)",
         "second reading": "the other reading the row names (the authors' coded version, the "
-                          "other time model)",
+                          "other time model), by the same test on its own number",
     },
 }
 
@@ -425,7 +443,9 @@ def comparison_verdict(a, b, better: str = "lower", majority: float = MAJORITY) 
     -------
     dict
         ``verdict`` (median and majority), ``alternative_verdict`` (median
-        alone), ``median_difference`` (A - B), ``share_better``, ``n``.
+        alone), ``median_difference`` (A - B), ``low_difference`` and
+        ``high_difference`` (its 5-95 % range, observed values),
+        ``share_better`` (ties count as not better), ``n`` and ``better``.
 
     Examples
     --------
@@ -442,17 +462,20 @@ def comparison_verdict(a, b, better: str = "lower", majority: float = MAJORITY) 
         raise InputError(f"a and b must be 1-D and of the same length, got {a_.shape} and "
                          f"{b_.shape}")
     ok = np.isfinite(a_) & np.isfinite(b_)
+    nan = float("nan")
     if not ok.any():
         return {"verdict": VERDICTS[2], "alternative_verdict": VERDICTS[2],
-                "median_difference": float("nan"), "share_better": float("nan"), "n": 0}
+                "median_difference": nan, "low_difference": nan, "high_difference": nan,
+                "share_better": nan, "n": 0, "better": better}
     diff = a_[ok] - b_[ok]
     wins = diff < 0 if better == "lower" else diff > 0
-    med = float(np.median(diff))
+    med, low, high = observed_range(diff)
     med_better = med < 0 if better == "lower" else med > 0
     share = float(np.mean(wins))
     return {"verdict": verdict(med_better and share >= majority),
             "alternative_verdict": verdict(med_better), "median_difference": med,
-            "share_better": share, "n": int(diff.size)}
+            "low_difference": low, "high_difference": high, "share_better": share,
+            "n": int(diff.size), "better": better}
 
 
 def ranking_verdict(ours_best, paper_best) -> str:
@@ -460,6 +483,13 @@ def ranking_verdict(ours_best, paper_best) -> str:
 
     ``ours_best`` may hold more than the paper names when ours tie (e.g. below
     the training resolution): then the paper's must be among them.
+
+    Examples
+    --------
+    >>> ranking_verdict(["a", "b"], ["b", "a"]), ranking_verdict(["a", "b", "c"], ["a", "b"])
+    ('reproduced', 'reproduced')
+    >>> ranking_verdict(["a", "c"], ["a", "b"])
+    'not reproduced'
     """
     ours, paper = set(ours_best), set(paper_best)
     return verdict(ours == paper or (len(ours) > len(paper) and paper <= ours))
@@ -538,6 +568,9 @@ def policy_markdown() -> str:
                      f"Tolerance: {rule['tolerance']}. Seeds: {rule['seeds']}. "
                      f"Second reading: {rule['second reading']}.")
     lines += [
+        "",
+        "A claim made of parts (several quantities compared, the cells of a table) is "
+        "reproduced, by each reading, when every one of its parts is.",
         "",
         f"Why both the range and the median for a value: the paper reports one run, and our "
         f"test errors spread over many decades from seed to seed. The {lo:g}-{hi:g} % range "

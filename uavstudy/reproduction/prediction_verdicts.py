@@ -23,6 +23,7 @@ from .policy import (ACCIDENT_DECADES, VERDICTS, best_of, comparison_verdict,
                      property_verdict, ranking_verdict, smape_verdict, spearman_interval,
                      value_verdict, verdict)
 from ._claims import _ASG, _SEEDS_NOTE, _TABLES, NAMES, STANDARD, _claim, _names, _ordinal
+from ._claims import _ranking, _versus_part
 from .ablation_verdicts import _alpha_claim, _hyperparameter_claims, _shape_claims
 from .table import Claim
 
@@ -84,7 +85,8 @@ def _table1(rows, flight) -> Claim:
             f"m² on every axis of the same data, so the gap to the earlier work is the "
             f"data's: these positions are exactly linear in the waypoints.")
     on_ours = verdict(all(v <= ceiling for v in meds.values()))
-    sens = f"our own errors against the claimed order: on the minjerk data {on_ours}"
+    sens = (f"Read against the claimed order alone (at most {ceiling:.0e} m², not a verdict "
+            f"of this row): on the minjerk data {on_ours}")
     if flight is not None and len(flight):
         fl = {a: float(seed_matrix(flight, a, nets).median().min()) for a in "xyz"}
         lin_fl = [float(np.median(_values(flight, a, "linear", "mse"))) for a in "xyz"]
@@ -103,15 +105,15 @@ def _table1(rows, flight) -> Claim:
         ours=f"best network's median test MSE, m²: {ours}",
         verdict=VERDICTS[2], second_verdict=VERDICTS[2],
         second_reading="the median alone: the same two numbers, from other data",
-        sensitivity_verdict=on_ours, sensitivity_reading=sens,
-        rule="not determinable: the earlier work measured other data, so a better error "
-             "here is not a better method; our own errors are read against the claimed "
-             f"order (at most 1e-11 m² widened by the MSE tolerance to {ceiling:.0e} m²; "
-             f"below the training resolution, {TRAINING_RESOLUTION_M2:.0e} m², errors cannot "
-             "be told apart, so the lower end, 1e-14, cannot be checked) as a sensitivity "
-             "reading only",
+        rule="not determinable: the earlier work measured other data, so no pair of "
+             "errors on the same data can be compared (the row has no paired numbers); a "
+             "better error here is not a better method. Our own errors are read against "
+             f"the claimed order in the note (at most 1e-11 m² widened by the MSE "
+             f"tolerance to {ceiling:.0e} m²; below the training resolution, "
+             f"{TRAINING_RESOLUTION_M2:.0e} m², errors cannot be told apart, so the lower "
+             "end, 1e-14, cannot be checked)",
         evidence="chapter 2, What the linearity of the minjerk data means",
-        evidence_ref="ch2-linearity", note=note)
+        evidence_ref="ch2-linearity", note=f"{note} {sens}.")
 
 
 # --- section 4 ----------------------------------------------------------------------------------
@@ -128,13 +130,18 @@ def _below(value: float, floor: float = 1e-9) -> str:
     return f"< {floor:.0e} m".replace("e-0", "e-")
 
 
-def _in_ranges(ts) -> bool:
+def _outside(ts) -> int:
+    """Waypoint values outside the paper's ranges, plus one for a size that is not 500 x 201."""
     wp = ts.waypoints
-    return bool(ts.n_uavs == 500 and ts.n_samples == 201
-                and np.all((wp[:, 0, :2] >= 10) & (wp[:, 0, :2] <= 50))
-                and np.all(wp[:, [0, 2], 2] == 0)
-                and np.all((wp[:, 2, :2] >= 200) & (wp[:, 2, :2] <= 300))
-                and np.all((wp[:, 1, 2] >= 30) & (wp[:, 1, 2] <= 40)))
+    return int((ts.n_uavs != 500) + (ts.n_samples != 201)
+               + np.sum(~((wp[:, 0, :2] >= 10) & (wp[:, 0, :2] <= 50)))
+               + np.sum(wp[:, [0, 2], 2] != 0)
+               + np.sum(~((wp[:, 2, :2] >= 200) & (wp[:, 2, :2] <= 300)))
+               + np.sum(~((wp[:, 1, 2] >= 30) & (wp[:, 1, 2] <= 40))))
+
+
+def _in_ranges(ts) -> bool:
+    return _outside(ts) == 0
 
 
 def _data_claims(swarm, authors, z_note: str) -> list:
@@ -147,16 +154,19 @@ def _data_claims(swarm, authors, z_note: str) -> list:
         ours="the study cannot see which data the paper's runs used; its minjerk generator is "
              "the authors' published pipeline (minjerkpolytraj through three waypoints)",
         verdict=VERDICTS[2],
-        second_reading="the authors' published dataset",
+        second_reading="the authors' published dataset: made by a simulator when its "
+                       "positions differ from minjerkpolytraj through its own waypoints by "
+                       "more than 1e-8 m (the number: the largest difference, m)",
         rule="not determinable without the data the paper used: only the authors' file could "
              "show what made it, and a main verdict never rests on an optional file",
+        quantity="other", better="higher", threshold=1e-8,
         evidence="chapter 1, The proof against the authors' dataset",
         evidence_ref="doc:/notebooks/01_data_generation")
     if authors is not None:
         q, _ = minimum_jerk_trajectory(authors.waypoints, authors.time_points, authors.n_samples)
         gap = float(np.abs(q - authors.positions).max())
         simulator.update(
-            second_verdict=VERDICTS[1],
+            second_verdict=property_verdict(gap > 1e-8), second_value=gap,
             authors_data=f"contradicted by the published data: the published file is "
                          f"minjerkpolytraj through three waypoints, to {_below(gap)} over "
                          f"all 500 x 201 x 3 values (the largest difference, as chapter 1 "
@@ -176,8 +186,12 @@ def _data_claims(swarm, authors, z_note: str) -> list:
         verdict=property_verdict(_in_ranges(swarm)),
         second_verdict=property_verdict(_in_ranges(swarm)),
         second_reading="none: the study's generator draws from the stated ranges",
-        rule="the generated set has the stated size and every waypoint in the stated ranges",
-        evidence="chapter 1, The waypoints", evidence_ref="doc:/notebooks/01_data_generation")
+        rule="the generated set has the stated size and every waypoint in the stated ranges "
+             "(the number: the waypoint values outside them, and one for a wrong size; "
+             "below 1)",
+        evidence="chapter 1, The waypoints", evidence_ref="doc:/notebooks/01_data_generation",
+        quantity="count", better="lower", threshold=1.0, ours_value=float(_outside(swarm)),
+        second_value=float(_outside(swarm)))
     if authors is not None:
         ranges["authors_data"] = ("the published file has the same size and ranges"
                                   if _in_ranges(authors) else
@@ -222,7 +236,8 @@ def _cells(rows, authors_rows) -> tuple:
             name = NAMES[act]
             table = _TABLES[axis]
             cells.append(_claim(
-                id=f"4.1-{table[-1]}-mse-{act}", section=f"4.1, {table}", level="table cell",
+                id=f"4.1-T{table[-1]}-mse-{act}", section=f"4.1, {table}", level="table cell",
+                part_of=f"4.1-T{table[-1]}-mse",
                 claim=f"{table}: test MSE of {name} on {axis.upper()}", kind="value",
                 paper=f"{paper_mse:.3e}", ours=stable_range(mse),
                 **_numbers("mse", paper_mse, mse),
@@ -236,7 +251,8 @@ def _cells(rows, authors_rows) -> tuple:
             note = (f"accidental agreement: our MSE is {vs['mse_decades']:.1f} decades from the "
                     f"paper's" if vs["accidental"] or vs["accidental_alternative"] else "")
             cells.append(_claim(
-                id=f"4.1-{table[-1]}-smape-{act}", section=f"4.1, {table}", level="table cell",
+                id=f"4.1-T{table[-1]}-smape-{act}", section=f"4.1, {table}",
+                level="table cell", part_of=f"4.1-T{table[-1]}-smape",
                 claim=f"{table}: test SMAPE of {name} on {axis.upper()}", kind="value",
                 paper=f"{paper_smape:.2f} %", ours=stable_range(smape, percent=True)
                 + f"; with the near-zero terms {stable_range(literal, percent=True)}",
@@ -254,7 +270,7 @@ def _cells(rows, authors_rows) -> tuple:
             acc = sum(bool(v.get("accidental")) for v in vs)
             table = _TABLES[axis]
             tables.append(_claim(
-                id=f"4.1-{table[-1]}-{metric}", section=f"4.1, {table}",
+                id=f"4.1-T{table[-1]}-{metric}", section=f"4.1, {table}",
                 claim=f"{table}: the test {metric.upper()} of the eight activations on "
                       f"{axis.upper()}",
                 kind="value", quantity="other", paper="8 values",
@@ -287,11 +303,14 @@ def _consistency(swarm) -> Claim:
         kind="property", paper="16 pairs (MSE, SMAPE)",
         ours=f"all {len(ratios)} SMAPEs exceed the largest their MSE allows on these "
              f"positions, by {ratios.min():.1f}x to {ratios.max():.1e}x",
-        verdict=property_verdict(bool((ratios <= 1).all())),
-        second_verdict=property_verdict(bool((worst <= 1).all())),
+        verdict=property_verdict(bool((ratios < 1).all())),
+        second_verdict=property_verdict(bool((worst < 1).all())),
         second_reading=f"the bound for any dataset in the paper's ranges (x, y >= 10 m): "
-                            f"{int((worst > 1).sum())} of 16 still break it",
-        rule="SMAPE <= 200 % sqrt(MSE) sqrt(mean(1/y²)) must hold for every pair",
+                            f"{int((worst >= 1).sum())} of 16 still break it",
+        rule="SMAPE below 200 % sqrt(MSE) sqrt(mean(1/y²)) for every pair (the number: the "
+             "largest ratio of a SMAPE to its bound; below 1)",
+        quantity="other", better="lower", threshold=1.0, ours_value=float(ratios.max()),
+        second_value=float(worst.max()),
         evidence="chapter 2, The paper's MSE and SMAPE do not fit together",
         evidence_ref="ch2-bound")
 
@@ -309,28 +328,33 @@ def _per_axis_claims(rows) -> list:
         paper = pd.Series({a: ACTIVATION_TABLES[axis][a][0] for a in STANDARD})
         rho = spearman_interval(mat, paper, clip=TRAINING_RESOLUTION_M2)
         tied = " (tied below the training resolution)" if len(ours_best) > len(pair) else ""
-        out.append(_claim(
-            id=f"4.1-{2 + 2 * i}", section="4.1", claim=f"{axis.upper()}: among the standard "
-            f"activations, {_names(pair)} {best_words}",
-            kind="ranking", paper=_names(pair),
-            ours=f"our best by median: {_names(ours_best)}{tied}",
-            verdict=ranking_verdict(ours_best, pair), second_verdict=rho["verdict"],
+        rid = f"4.1-{2 + 2 * i}"
+        out += _ranking(
+            rid, claim=f"{axis.upper()}: among the standard activations, {_names(pair)} "
+                       f"{best_words}",
+            paper_best=pair, paper_values=paper, ours=mat.median(), n_seeds=len(mat),
+            quantity="mse", item_words=f"median test MSE on {axis.upper()}, m²",
+            ours_text=f"our best by median: {_names(ours_best)}{tied}",
+            verdict=ranking_verdict(ours_best, pair), rho=rho,
             second_reading=f"Spearman's rho of the seven standard activations' ranking "
-                                f"with the paper's: {rho['rho']:+.2f} [{rho['low']:+.2f}, "
-                                f"{rho['high']:+.2f}] (95 % bootstrap interval)",
+                           f"with the paper's: {rho['rho']:+.2f} [{rho['low']:+.2f}, "
+                           f"{rho['high']:+.2f}] (95 % bootstrap interval)",
             rule="our two best standard activations by median test MSE are the paper's two "
                  "(MSEs below the training resolution tie; the paper's two must then be among "
                  "them)",
             evidence="chapter 2, The ranking, ours against the paper's",
-            evidence_ref="ch2-ranking"))
+            evidence_ref="ch2-ranking")
         comps = [comparison_verdict(_values(rows, axis, _ASG, "mse"),
                                     _values(rows, axis, a, "mse")) for a in pair]
         asg = float(np.median(_values(rows, axis, _ASG, "mse")))
         theirs = [float(np.median(_values(rows, axis, a, "mse"))) for a in pair]
+        cid = f"4.1-{3 + 2 * i}"
+        base = dict(section="4.1", kind="comparison", second_reading="the median alone",
+                    evidence="chapter 2, The comparison on the minjerk data",
+                    evidence_ref="ch2-tables")
         out.append(_claim(
-            id=f"4.1-{3 + 2 * i}", section="4.1",
-            claim=f"{axis.upper()}: AdaptoSwelliGauss {asg_words}",
-            kind="comparison", paper=", ".join(
+            id=cid, claim=f"{axis.upper()}: AdaptoSwelliGauss {asg_words}",
+            paper=", ".join(
                 f"{ACTIVATION_TABLES[axis][_ASG][0]:.3e} against {NAMES[a]}'s "
                 f"{ACTIVATION_TABLES[axis][a][0]:.3e}" for a in pair),
             ours="median MSE " + "; ".join(f"{_versus(asg, t, NAMES[a])}, lower in "
@@ -339,10 +363,10 @@ def _per_axis_claims(rows) -> list:
             verdict=verdict(all(c["verdict"] == VERDICTS[0] for c in comps)),
             second_verdict=verdict(all(c["alternative_verdict"] == VERDICTS[0]
                                             for c in comps)),
-            second_reading="the median alone",
             rule=f"AdaptoSwelliGauss's test MSE lower than each of {_names(pair)}'s in the "
-                 f"median and in 80 % of the paired seeds",
-            evidence="chapter 2, The comparison on the minjerk data", evidence_ref="ch2-tables"))
+                 f"median and in 80 % of the paired seeds: reproduced when every part is",
+            **base))
+        out += [_versus_part(cid, axis, a, c, base) for a, c in zip(pair, comps)]
     return out
 
 
@@ -362,23 +386,25 @@ def _across_claims(rows, sensitivity: Optional[pd.DataFrame]) -> list:
                                                    for b in STANDARD}).rank()[a]
                                         for ax in "xyz"]) for a in STANDARD})
     rho = spearman_interval(mean, paper_rank)
-    out = [_claim(
-        id="4.1-8", section="4.1",
-        claim="Across all three coordinates, among the standard activations, ReLU, Swish and "
-              "Elliott give the best results",
-        kind="ranking", paper="ReLU, Swish and Elliott",
-        ours=f"our best three by mean rank over the axes: {_names(ours_best)}",
-        verdict=ranking_verdict(ours_best, three), second_verdict=rho["verdict"],
+    out = _ranking(
+        "4.1-8", claim="Across all three coordinates, among the standard activations, ReLU, "
+                       "Swish and Elliott give the best results",
+        paper_best=three, paper_values=paper_rank, ours=mean.median(), n_seeds=len(mean),
+        quantity="rank", item_words="rank among the seven averaged over X, Y and Z (median "
+                                    "over the seeds; the paper's: its tables' ranks)",
+        ours_text=f"our best three by mean rank over the axes: {_names(ours_best)}",
+        verdict=ranking_verdict(ours_best, three), rho=rho,
         second_reading=f"Spearman's rho of the mean ranks with the paper's: "
-                            f"{rho['rho']:+.2f} [{rho['low']:+.2f}, {rho['high']:+.2f}]",
+                       f"{rho['rho']:+.2f} [{rho['low']:+.2f}, {rho['high']:+.2f}]",
         rule="our three best standard activations by the median over seeds of their rank "
              "averaged over X, Y and Z are the paper's three",
-        evidence="chapter 2, The ranking, ours against the paper's", evidence_ref="ch2-ranking")]
-    comps, lowest = [], 0
+        evidence="chapter 2, The ranking, ours against the paper's", evidence_ref="ch2-ranking")
+    comps, lowest, pairs = [], 0, []
     for axis in "xyz":
         others = [a for a in STANDARD]
         comps += [comparison_verdict(_values(rows, axis, _ASG, "mse"),
                                      _values(rows, axis, a, "mse")) for a in others]
+        pairs += [(axis, a) for a in others]
         lowest += int(_best(rows, axis, (*STANDARD, _ASG))[0] == _ASG)
     n_main = sum(c["verdict"] == VERDICTS[0] for c in comps)
     n_alt = sum(c["alternative_verdict"] == VERDICTS[0] for c in comps)
@@ -395,20 +421,25 @@ def _across_claims(rows, sensitivity: Optional[pd.DataFrame]) -> list:
                  else f"{min(held)} to {max(held)} of 8")
         note = (f"In the sensitivity grid (other hidden sizes, inputs, scaling, "
                 f"initialisation and epochs), AdaptoSwelliGauss ranks {where}.")
+    base = dict(section="4.1 (and abstract, 1, 5)", kind="comparison",
+                evidence="chapter 2, The ranking, ours against the paper's",
+                evidence_ref="ch2-ranking")
     out.append(_claim(
-        id="4.1-9", section="4.1 (and abstract, 1, 5)",
+        id="4.1-9",
         claim="AdaptoSwelliGauss consistently gives substantially better accuracy than all "
               "the other activations, on every axis",
-        kind="comparison", paper="lowest MSE of the eight on X, Y and Z",
+        paper="lowest MSE of the eight on X, Y and Z",
         ours=f"lowest on {lowest} of 3 axes; its rank by median: "
              + ", ".join(f"{a.upper()} {r} of 8" for a, r in zip("xyz", ranks))
              + f"; it beats {n_main} of the 21 (axis, activation) pairs",
         verdict=verdict(n_main == len(comps)), second_verdict=verdict(n_alt == len(comps)),
         second_reading=f"the median alone ({n_alt} of 21)",
         rule="AdaptoSwelliGauss's test MSE lower than every other activation's on every axis, "
-             "in the median and in 80 % of the paired seeds",
-        evidence="chapter 2, The ranking, ours against the paper's", evidence_ref="ch2-ranking",
-        note=note))
+             "in the median and in 80 % of the paired seeds: reproduced when every one of its "
+             "21 parts is",
+        note=note, **base))
+    out += [_versus_part("4.1-9", axis, a, c, {**base, "second_reading": "the median alone"},
+                         suffix=f"{axis}-{a}") for (axis, a), c in zip(pairs, comps)]
     return out
 
 
