@@ -420,14 +420,16 @@ def rule_numbers(row, table: pd.DataFrame | None = None) -> str:
     kind = row["kind"]
     if table is not None and kind != "ranking" and (table["part_of"] == row["id"]).any():
         parts = table[table["part_of"] == row["id"]]
+        what = "cells" if (parts["level"] == "table cell").all() else "parts"
         if len(parts) <= 2:
-            return f"its {len(parts)} parts: " + "; ".join(
+            return f"its {len(parts)} {what}: " + "; ".join(
                 f"{p['id']}: {rule_numbers(p)}" for _, p in parts.iterrows())
-        return f"its {len(parts)} parts ({row['id']}/... or the cells), each with its numbers"
+        return f"its {len(parts)} {what}, each with its numbers"
     if kind == "value" and has("ours_median"):
+        over = "swarms" if row["quantity"] == "count" else "seeds"
         out = (f"paper {_g(row['paper_value'])}; ours {_g(row['ours_median'])} "
                f"[{_g(row['ours_low'])}, {_g(row['ours_high'])}] over {int(row['n_seeds'])} "
-               f"seeds ({row['quantity']})")
+               f"{over} ({row['quantity']})")
         if has("second_median"):
             out += (f"; second reading's {_g(row['second_median'])} "
                     f"[{_g(row['second_low'])}, {_g(row['second_high'])}]")
