@@ -3,7 +3,6 @@ activation registry."""
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -11,14 +10,6 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-
-def pytest_configure(config):
-    """The record is read-only for the whole run: writes aimed at data/ land in a scratch
-    folder (uavstudy._io), here and in every kernel nbval starts (they inherit it)."""
-    from uavstudy._io import READ_ONLY_RECORD
-
-    if not os.environ.get(READ_ONLY_RECORD):
-        os.environ[READ_ONLY_RECORD] = tempfile.mkdtemp(prefix="uavstudy-record-")
 AUTHORS_MAT = REPO.parent / "shared" / "data" / "authors" / "Data_generate_30_12_24.mat"
 
 
