@@ -114,3 +114,85 @@ def check(folder, launch_s=None, dt=0.25, threshold=None):
                 below.append((i, j))
     return {"closest_m": best, "closest_pair": best_pair, "pairs_below": below,
             "threshold_m": thr, "n_examined": examined}
+
+
+# --- a kept draw of the flown acceptance test (uavstudy fly --keep K) -------------------------
+def read_draw(path):
+    """draw_K.npz: the global clock, every UAV's true position at every step, 2R, the rule."""
+    with np.load(path, allow_pickle=False) as z:
+        return (np.array(z["times"], dtype=float), np.array(z["positions"], dtype=float),
+                float(z["collision_radius_m"]), str(z["ground"]))
+
+
+def _step_pair_minimum(pi, pj):
+    """Exact smallest distance of two UAVs over their common steps (rows: steps, NaN: absent).
+
+    Straight flight between consecutive steps where both take part; an instant shared by
+    the two alone (one's last step is the other's first) counts at that instant.
+    """
+    both = ~(np.isnan(pi[:, 0]) | np.isnan(pj[:, 0]))
+    if not both.any():
+        return np.inf
+    d = pj - pi
+    seg = both[:-1] & both[1:]
+    best = np.inf
+    if seg.any():
+        best = float(_piece_minimum(d[:-1][seg], d[1:][seg]).min())
+    lone = both.copy()
+    lone[:-1] &= ~seg
+    lone[1:] &= ~seg
+    if lone.any():
+        best = min(best, float(np.sqrt((d[lone] ** 2).sum(axis=-1)).min()))
+    return best
+
+
+def recount_draw(path, every=25, threshold=None):
+    """Recount a kept draw's pairs closer than 2R from its file alone (see the notes below).
+
+    1. *Coarse instants.* Every ``every``-th step (and the last) the distance of every pair
+       taking part is taken. A UAV moves at most ``v dt`` between steps ``dt`` apart (``v``
+       its largest speed between consecutive steps); every instant of a pair's common
+       flight lies within ``every`` steps of a coarse instant inside it, or the common flight
+       is shorter than ``every`` steps. So a pair whose every coarse distance is at least
+       ``D + (v_i + v_j) every dt`` never comes closer than ``D``; the others are kept.
+    2. *Exact step minima.* For each pair kept, the closed form over every common step.
+
+    Returns
+    -------
+    dict
+        ``pairs_below`` (list of (i, j)), ``pair_min_m`` (their closest approaches),
+        ``closest_m`` and ``closest_pair`` among the pairs examined, ``threshold_m`` and
+        ``n_examined``.
+    """
+    times, pos, radius, ground = read_draw(path)
+    thr = 2.0 * radius if threshold is None else float(threshold)
+    n, m, _ = pos.shape
+    present = ~np.isnan(pos[..., 0])
+    dt = float(np.max(np.diff(times)))
+    step = np.sqrt((np.diff(pos, axis=1) ** 2).sum(axis=-1)) / np.diff(times)[None, :]
+    speed = np.nanmax(np.where(np.isnan(step), 0.0, step), axis=1)
+    coarse = np.unique(np.r_[np.arange(0, m, every), m - 1])
+    first = np.argmax(present, axis=1)
+    last = m - 1 - np.argmax(present[:, ::-1], axis=1)
+    best, best_pair, below, mins, examined = np.inf, (-1, -1), [], [], 0
+    for i in range(n - 1):
+        d = pos[i + 1:, coarse] - pos[i, coarse]
+        dist = np.sqrt((d ** 2).sum(axis=-1))
+        with np.errstate(invalid="ignore"):
+            near = np.min(np.where(np.isnan(dist), np.inf, dist), axis=1)
+        js = np.arange(i + 1, n)
+        lo = np.maximum(first[i], first[js])
+        hi = np.minimum(last[i], last[js])
+        short = (hi >= lo) & (hi - lo < every)
+        keep = (hi >= lo) & ((near < thr + (speed[i] + speed[js]) * every * dt) | short)
+        for j in js[keep].tolist():
+            examined += 1
+            mn = _step_pair_minimum(pos[i], pos[j])
+            if mn < best:
+                best, best_pair = mn, (i, j)
+            if mn < thr:
+                below.append((i, j))
+                mins.append(mn)
+    return {"pairs_below": below, "pair_min_m": mins, "closest_m": best,
+            "closest_pair": best_pair, "threshold_m": thr, "n_examined": examined,
+            "ground": ground}

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["cell_runs", "linear_cell_events"]
+__all__ = ["cell_runs", "linear_cell_events", "segment_min"]
 
 
 def cell_runs(key_sorted: np.ndarray):
@@ -36,14 +36,13 @@ def _grow(arr, size):
 
 
 @njit(cache=True, nogil=True)
-def _pair(a, b, mx, my, mz, half, x0, y0, z0, x1, y1, z1, thr, thr2, hair, scale):
-    """Closest approach of segments ``a`` and ``b`` when their midpoints pass the reach test."""
-    reach = (thr + half[a] + half[b]) * hair + 1e-12 * scale
-    dx, dy, dz = mx[b] - mx[a], my[b] - my[a], mz[b] - mz[a]
-    if not dx * dx + dy * dy + dz * dz < reach * reach:
-        return False, 0.0, 0.0
-    d0x, d0y, d0z = x0[b] - x0[a], y0[b] - y0[a], z0[b] - z0[a]
-    d1x, d1y, d1z = x1[b] - x1[a], y1[b] - y1[a], z1[b] - z1[a]
+def segment_min(d0x, d0y, d0z, d1x, d1y, d1z):
+    """Smallest squared distance of a relative position moving straight from ``d0`` to ``d1``.
+
+    The closed form of :func:`.continuous._closest`, term by term (the same
+    bits): the end values, and the interior minimum where ``0 < u* < 1``.
+    Returns the squared distance and the interval's parameter ``u`` there.
+    """
     sq0 = d0x * d0x + d0y * d0y + d0z * d0z
     sq1 = d1x * d1x + d1y * d1y + d1z * d1z
     best = min(sq0, sq1)
@@ -57,6 +56,18 @@ def _pair(a, b, mx, my, mz, half, x0, y0, z0, x1, y1, z1, thr, thr2, hair, scale
         sqk = ex * ex + ey * ey + ez * ez
         if sqk < best:
             best, u = sqk, uk
+    return best, u
+
+
+@njit(cache=True, nogil=True)
+def _pair(a, b, mx, my, mz, half, x0, y0, z0, x1, y1, z1, thr, thr2, hair, scale):
+    """Closest approach of segments ``a`` and ``b`` when their midpoints pass the reach test."""
+    reach = (thr + half[a] + half[b]) * hair + 1e-12 * scale
+    dx, dy, dz = mx[b] - mx[a], my[b] - my[a], mz[b] - mz[a]
+    if not dx * dx + dy * dy + dz * dz < reach * reach:
+        return False, 0.0, 0.0
+    best, u = segment_min(x0[b] - x0[a], y0[b] - y0[a], z0[b] - z0[a],
+                          x1[b] - x1[a], y1[b] - y1[a], z1[b] - z1[a])
     return best < thr2, best, u
 
 
