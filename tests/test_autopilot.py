@@ -11,7 +11,7 @@ from uavstudy.data.flight import track_path
 from uavstudy.takeoff.air import NORMALS_PER_FIX, air_streams, gauss_markov
 from uavstudy.takeoff.autopilot import (AUTOPILOT_DEFAULTS, autopilot_parameters,
                                         polyline_reference, smooth_reference)
-from uavstudy.takeoff.envelope import envelope
+from uavstudy.takeoff.envelopes import envelope
 from uavstudy.takeoff.tracked import fly_tracked
 
 H = 0.02

@@ -8,7 +8,7 @@ from scipy.stats import binom
 
 from uavstudy import InputError
 from uavstudy.takeoff.air import air_streams, flown_launch_ticks, gauss_markov, ticks_per_fix
-from uavstudy.takeoff.envelope import ENVELOPE_FIELDS, ENVELOPES, envelope, envelope_table
+from uavstudy.takeoff.envelopes import ENVELOPE_FIELDS, ENVELOPES, envelope, envelope_table
 from uavstudy.takeoff.risk import clopper_pearson, mission_risk
 
 

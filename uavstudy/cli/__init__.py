@@ -20,6 +20,7 @@ COMMAND_GROUPS = (
     "uavstudy.cli.prediction",
     "uavstudy.cli.sweep",
     "uavstudy.cli.takeoff",
+    "uavstudy.cli.fly",
 )
 
 

@@ -18,10 +18,24 @@ ground rule, and says how close to the best possible that is:
 * :mod:`.bounds` -- a proven lower bound for given paths (clique ordering and
   an exact MILP on the densest clusters);
 * :mod:`.climb` -- the climb-first profile;
-* :mod:`.run` -- plan, verify, bound and fly one take-off.
+* :mod:`.run` -- plan, verify, bound and fly one take-off;
+* :mod:`.envelopes` -- the operating envelope: the air a take-off is flown in;
+* :mod:`.autopilot` and :mod:`.tracked` -- the tracking autopilot, and a
+  schedule flown with it through one draw of the air (:mod:`.air`);
+* :mod:`.flight_check` -- the separation of a flight on its true state at
+  every 50 Hz step;
+* :mod:`.acceptance` and :mod:`.risk` -- the flown acceptance test over many
+  draws, and the risk of a mission losing 2R with its exact bounds.
 
 It imports :mod:`uavstudy.data`, :mod:`uavstudy.icdab` and the base modules only.
 """
+from .acceptance import Acceptance
+from .acceptance import fly_plan
+from .acceptance import write_acceptance
+from .autopilot import AUTOPILOT_DEFAULTS
+from .autopilot import SmoothReference
+from .autopilot import autopilot_parameters
+from .autopilot import smooth_reference
 from .bounds import LowerBound
 from .bounds import cluster_optimum
 from .bounds import dense_clusters
@@ -31,6 +45,12 @@ from .bounds import pad_wait_bound
 from .climb import CLIMB_DEFAULTS
 from .climb import ClimbPaths
 from .climb import climb_first_paths
+from .envelopes import ENVELOPES
+from .envelopes import Envelope
+from .envelopes import envelope
+from .envelopes import envelope_table
+from .flight_check import FlightCheck
+from .flight_check import check_tracked
 from .greedy import batch_launches
 from .greedy import earliest_launch
 from .greedy import eject_latest
@@ -49,6 +69,8 @@ from .planners import plan_launch_offsets
 from .planners import plan_takeoff
 from .planners import summarize
 from .planners import takeoff_swarm
+from .risk import clopper_pearson
+from .risk import mission_risk
 from .run import TakeoffRun
 from .run import check_margin
 from .run import run_takeoff
@@ -59,12 +81,19 @@ from .schedule import TakeoffSchedule
 from .schedule import read_schedule
 from .shifts import ForbiddenShifts
 from .shifts import forbidden_shifts
+from .tracked import TrackedFlight
+from .tracked import fly_tracked
 from .verify import ScheduleCheck
 from .verify import verify_takeoff
 
 __all__ = [
+    "AUTOPILOT_DEFAULTS",
+    "Acceptance",
     "CLIMB_DEFAULTS",
     "ClimbPaths",
+    "ENVELOPES",
+    "Envelope",
+    "FlightCheck",
     "ForbiddenShifts",
     "HAIR_S",
     "LAUNCH_FILE",
@@ -73,21 +102,31 @@ __all__ = [
     "PLANNERS",
     "SUMMARY_FILE",
     "ScheduleCheck",
+    "SmoothReference",
     "TAKEOFF_CAP_S",
     "TakeoffRun",
     "TakeoffSchedule",
+    "TrackedFlight",
+    "autopilot_parameters",
     "batch_launches",
     "check_margin",
+    "check_tracked",
     "climb_first_paths",
+    "clopper_pearson",
     "cluster_optimum",
     "cluster_order",
     "dense_clusters",
     "earliest_launch",
     "eject_latest",
+    "envelope",
+    "envelope_table",
     "flight_paths",
+    "fly_plan",
+    "fly_tracked",
     "forbidden_shifts",
     "greedy_launches",
     "lower_bound",
+    "mission_risk",
     "ordering_bound",
     "pad_wait_bound",
     "plan_batch_offsets",
@@ -97,9 +136,11 @@ __all__ = [
     "plan_takeoff",
     "read_schedule",
     "run_takeoff",
+    "smooth_reference",
     "squeaky_wheel",
     "summarize",
     "takeoff_swarm",
     "verify_takeoff",
     "wait_order",
+    "write_acceptance",
 ]

@@ -1,6 +1,6 @@
 """One draw of the air: random streams, launch jitter and the shared gust (beyond the paper).
 
-A *draw* is one mission in the envelope's air (:mod:`.envelope`): every
+A *draw* is one mission in the envelope's air (:mod:`.envelopes`): every
 UAV's launch error, local gust and navigation error, and the gust the whole
 swarm shares. Its randomness comes from its flight seed alone, never from
 the planner's search seed:

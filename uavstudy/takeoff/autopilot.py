@@ -16,7 +16,7 @@ the roll, pitch and thrust loops, the drag, the ground:
 
 then chapter 1's thrust-vector command. ``p_r, v_r, a_r``: the smooth
 reference; ``\hat p``: the measured position (the true one plus the
-envelope's navigation error, :mod:`.envelope`), on which the autopilot
+envelope's navigation error, :mod:`.envelopes`), on which the autopilot
 flies. The gains and limits (:func:`autopilot_parameters`): chapter 1's
 PX4-like ``k_p`` = 1 /s and ``k_v`` = 2 /s, an integral gain of 0.4 /s^2
 (PX4's ``MPC_XY_VEL_I_ACC``) whose contribution is limited to 2 m/s^2 on
@@ -91,7 +91,7 @@ def autopilot_parameters(**overrides: float) -> dict:
 
     air = sorted(set(overrides) & set(_AIR_KEYS))
     if air:
-        raise InputError(f"{', '.join(air)} belong to the envelope (uavstudy.takeoff.envelope), "
+        raise InputError(f"{', '.join(air)} belong to the envelope (uavstudy.takeoff.envelopes), "
                          f"not to the autopilot")
     own = {k: overrides.pop(k) for k in list(overrides) if k in AUTOPILOT_DEFAULTS}
     vehicle = {k: v for k, v in flight_parameters(**overrides).items() if k not in _AIR_KEYS}

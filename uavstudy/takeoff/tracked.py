@@ -3,7 +3,7 @@
 :func:`fly_tracked` flies every UAV of a schedule (launch times, planned
 paths, flight durations: the take-off format) with the tracking autopilot
 (:mod:`.autopilot`) on one global clock of the autopilot's steps (50 Hz), in
-one draw of an envelope's air (:mod:`.envelope`, :mod:`.air`). It keeps the
+one draw of an envelope's air (:mod:`.envelopes`, :mod:`.air`). It keeps the
 *true* state at every step; the navigation error is in the loop (the
 autopilot flies on the measured position) and never in what is checked.
 
@@ -165,7 +165,7 @@ def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference
         attributes (:func:`.flown.schedule_arrays`); ``times`` may be any
         strictly increasing flight clock from 0.
     envelope : str or Envelope
-        The air (:func:`.envelope.envelope`).
+        The air (:func:`.envelopes.envelope`).
     flight_seed : int
         The draw's seed (:func:`.air.air_streams`), >= 0.
     reference : SmoothReference, optional
@@ -190,7 +190,7 @@ def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference
     from ._autopilot_kernel import fly_uav
     from .air import NORMALS_PER_FIX, air_streams, flown_launch_ticks, gauss_markov, ticks_per_fix
     from .autopilot import _kernel_parameters, autopilot_parameters, smooth_reference
-    from .envelope import envelope as make_envelope
+    from .envelopes import envelope as make_envelope
     from .flown import schedule_arrays
 
     started = time.perf_counter()
