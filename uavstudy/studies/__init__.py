@@ -19,10 +19,19 @@ what a chapter computes over seeds, laid out as cells of the grid runner
   ``takeoff_planner``, ``swarm_scaling`` and ``train``, registered with the runner when this
   package is imported;
 * :mod:`~uavstudy.studies.scale_cells`: chapter 7's ``swarm_scaling`` task, one
-  swarm of 250 to 10,000 UAVs under a range rule.
+  swarm of 250 to 10,000 UAVs under a range rule;
+* :mod:`~uavstudy.studies.acceptance_cells`: the ``flown_acceptance`` task, one plan
+  flown over many draws of an envelope's air (:func:`acceptance_cell`), its tidy
+  record (:func:`acceptance_rows`) and the passing margins (:func:`passing_margins`).
 """
 from ..sweep import add_tasks as _add_tasks
 from .ablations import hyperparameter_sweeps
+from .acceptance_cells import ACCEPTANCE_COLUMNS
+from .acceptance_cells import ACCEPTANCE_DEFAULTS
+from .acceptance_cells import acceptance_cell
+from .acceptance_cells import acceptance_rows
+from .acceptance_cells import acceptance_task
+from .acceptance_cells import passing_margins
 from .icdab_seeds import PAPER_SAFE_DISTANCES
 from .icdab_seeds import SEED_DEFAULTS
 from .icdab_seeds import SeedParams
@@ -57,6 +66,8 @@ from .tasks import study_tasks
 from .tasks import train_record
 
 __all__ = [
+    "ACCEPTANCE_COLUMNS",
+    "ACCEPTANCE_DEFAULTS",
     "CHAPTER4_STRATEGIES",
     "InMemoryTrajectories",
     "PAPER_SAFE_DISTANCES",
@@ -67,6 +78,9 @@ __all__ = [
     "TAKEOFF_DEFAULTS",
     "SeedParams",
     "SeedRecord",
+    "acceptance_cell",
+    "acceptance_rows",
+    "acceptance_task",
     "cached_seed_table",
     "cell_keys",
     "cell_record",
@@ -78,6 +92,7 @@ __all__ = [
     "hyperparameter_sweeps",
     "icdab_record",
     "key",
+    "passing_margins",
     "prediction_cell",
     "run_grids",
     "scale_cell",
@@ -93,4 +108,5 @@ __all__ = [
 ]
 
 # the hook: the study's tasks join the runner's registry (the runner imports nothing up here)
-_add_tasks(study_tasks() + scale_tasks())  # scale_tasks: chapter 7's swarm_scaling
+# scale_tasks: chapter 7's swarm_scaling; acceptance_task: the flown acceptance test
+_add_tasks(study_tasks() + scale_tasks() + (acceptance_task(),))
