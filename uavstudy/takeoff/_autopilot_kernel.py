@@ -38,7 +38,8 @@ def _reference(coef, k, s, p, v, a):
 
 
 @njit(cache=True, nogil=True)
-def fly_uav(out, n_steps, phase, bk, coef, flight_s, ptimes, ppath, prm, wind_base, tick0, xi):
+def fly_uav(out, n_steps, phase, bk, coef, flight_s, ptimes, ppath, prm, wind_base, tick0, xi,
+            wind_out):
     """Fly one UAV from rest on its pad for ``n_steps`` steps; write its true positions.
 
     Parameters
@@ -67,6 +68,9 @@ def fly_uav(out, n_steps, phase, bk, coef, flight_s, ptimes, ppath, prm, wind_ba
     xi : numpy.ndarray, shape (R, 9)
         Standard normals of this UAV: local gust, navigation noise and
         navigation bias at each of its fixes (R = 0: none, a quiet air).
+    wind_out : numpy.ndarray, shape (n_steps, 3) or (0, 3)
+        When it has rows, the air's velocity of every step is written there
+        (for a cross-check flown through the same air).
 
     Returns
     -------
@@ -83,6 +87,7 @@ def fly_uav(out, n_steps, phase, bk, coef, flight_s, ptimes, ppath, prm, wind_ba
     b_w = sig_loc * math.sqrt(1.0 - a_w * a_w)
     b_b = sig_b * math.sqrt(1.0 - a_b * a_b)
     noisy = xi.shape[0] > 0
+    keep_wind = wind_out.shape[0] > 0
 
     p = ppath[0].copy()
     v = np.zeros(3)
@@ -148,6 +153,8 @@ def fly_uav(out, n_steps, phase, bk, coef, flight_s, ptimes, ppath, prm, wind_ba
         for c in range(3):
             wind[c] = ((1.0 - frac) * (wind_base[fix, c] + loc0[c])
                        + frac * (wind_base[fix + 1, c] + loc1[c]))
+            if keep_wind:
+                wind_out[j, c] = wind[c]
         # outer loop on the measured position: v_c = sat(v_r + k_p (p_r - p_meas))
         for c in range(3):
             vc[c] = kp * (pr[c] - (p[c] + nav[c])) + vr[c]

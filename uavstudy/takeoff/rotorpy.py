@@ -36,6 +36,14 @@ measures both parts -- the lag along the path and the error off it -- and what
 they do to the closest approach: a lag that two neighbours share at the same
 speed moves them together.
 
+*The tracking autopilot's cross-check* (:func:`compare_tracking_with_rotorpy`):
+every take-off is flown by the tracking autopilot (:mod:`.autopilot`), whose
+reference is smooth and whose acceleration is fed forward, as RotorPy's SE(3)
+controller does. There both fly the same cubic spline through the path's
+samples, RotorPy's controller with its jerk too, through the same gusts (the
+air the tracking autopilot met at every 0.02 s step), without navigation
+error, and both are checked at every step (:mod:`.flight_check`).
+
 RotorPy integrates each step with ``scipy.integrate.solve_ivp`` (RK45), one
 UAV at a time in Python: of the order of a minute per UAV and 200 s of
 flight, which is why the chapters cache these runs in their record.
@@ -54,8 +62,12 @@ from .._display import SummaryDisplay
 
 __all__ = [
     "RotorpyComparison",
+    "TrackingComparison",
+    "closest_flown_uavs",
+    "compare_tracking_with_rotorpy",
     "compare_with_rotorpy",
     "fly_rotorpy",
+    "fly_rotorpy_smooth",
     "lag_and_off",
 ]
 
@@ -306,3 +318,228 @@ def compare_with_rotorpy(schedule: Any, uavs: Any = None,
         closest[name], below[name] = c["closest_m"], int(c["n_pairs"])
     return RotorpyComparison(chosen, t, pos[chosen], model, flown, err_max, err_rms, closest,
                              below, seconds / chosen.size)
+
+
+# --- the tracking autopilot against RotorPy's SE(3) controller --------------------------------
+class _Smooth:
+    """A UAV's smooth reference (:class:`.autopilot.SmoothReference`) as RotorPy's flat outputs.
+
+    Position, velocity, acceleration and jerk of the cubic spline; RotorPy's
+    SE(3) controller feeds the acceleration forward, as the tracking
+    autopilot does. ``phase`` is the flight clock at the launch step.
+    """
+
+    def __init__(self, reference, uav: int, phase: float = 0.0):
+        self.reference, self.uav, self.phase = reference, int(uav), float(phase)
+        self.breaks, self.coef = reference.pieces(uav)
+        self.flight = float(reference.flight_s[self.uav])
+
+    def update(self, t: float) -> dict:
+        tau = t + self.phase
+        pos, vel, acc = (a[0] for a in self.reference.at(self.uav, [tau]))
+        if tau >= self.flight:
+            jerk = np.zeros(3)
+        else:
+            k = int(np.clip(np.searchsorted(self.breaks, tau, side="right") - 1, 0,
+                            self.coef.shape[0] - 1))
+            jerk = 6.0 * self.coef[k, 3]
+        return {"x": pos, "x_dot": vel, "x_ddot": acc, "x_dddot": jerk, "x_ddddot": np.zeros(3),
+                "yaw": 0.0, "yaw_dot": 0.0, "yaw_ddot": 0.0}
+
+
+def fly_rotorpy_smooth(reference, uav: int, n_steps: int, time_step: float = 0.02,
+                       wind: Any = None, phase: float = 0.0, sim_rate: float = _SIM_RATE) -> tuple:
+    """Fly one UAV's smooth reference with RotorPy's multirotor and SE(3) controller.
+
+    Beyond the paper: the cross-check of the tracking autopilot
+    (:mod:`.autopilot`). The UAV starts at rest on its reference's first
+    point (on the ground at altitude 0) and flies ``n_steps`` steps of
+    ``time_step`` (RotorPy steps ``1 / sim_rate`` seconds, a whole number of
+    them per step), through ``wind`` (the air's velocity, held over each step).
+
+    Returns
+    -------
+    positions : numpy.ndarray, shape (n_steps + 1, 3)
+        The true positions at the steps.
+    seconds : float
+        Run time.
+    """
+    Multirotor, SE3Control, params = _rotorpy()
+    dt = 1.0 / float(sim_rate)
+    per = int(round(time_step / dt))
+    if per < 1 or abs(per * dt - time_step) > 1e-12:
+        raise InputError(f"time_step {time_step:g} s must be a whole number of RotorPy steps "
+                         f"of {dt:g} s")
+    w = np.zeros((1, 3)) if wind is None else finite_array(wind, "wind")
+    ref = _Smooth(reference, uav, phase)
+    start = ref.update(0.0)["x"]
+    hover = np.sqrt(params["mass"] * 9.81 / (params["num_rotors"] * params["k_eta"]))
+    state = {"x": start.copy(), "v": np.zeros(3), "q": np.array([0.0, 0.0, 0.0, 1.0]),
+             "w": np.zeros(3), "wind": np.zeros(3), "rotor_speeds": np.full(4, hover)}
+    vehicle = Multirotor(params, initial_state=state, aero=True, enable_ground=True)
+    control = SE3Control(params)
+    out = np.empty((int(n_steps) + 1, 3))
+    out[0] = start
+    started = time.perf_counter()
+    for j in range(int(n_steps)):
+        state["wind"] = w[min(j, len(w) - 1)]
+        for k in range(per):
+            now = j * time_step + k * dt
+            state = vehicle.step(state, control.update(now, state, ref.update(now)), dt)
+        out[j + 1] = state["x"]
+    return out, time.perf_counter() - started
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class TrackingComparison(SummaryDisplay):
+    """The same UAVs flown by the tracking autopilot and by RotorPy's SE(3) controller.
+
+    Attributes
+    ----------
+    uavs : numpy.ndarray of int
+        The UAVs flown (indices into the schedule).
+    launch_s : numpy.ndarray
+        Their launches as flown (on the 0.02 s steps), seconds.
+    times : numpy.ndarray
+        The global clock of both flights, seconds.
+    tracking, rotorpy : numpy.ndarray, shape (k, m, 3)
+        Their true positions at every step (NaN outside their flights).
+    error_max_m, error_rms_m, closest_m, pairs_below_2r : dict
+        ``{'tracking': ..., 'rotorpy': ...}``: the largest and RMS distance to
+        the planned paths, the closest approach among these UAVs and their
+        pairs closer than ``2R`` (the 50 Hz check, :func:`.flight_check.check_tracked`).
+    seconds_per_uav : float
+        RotorPy's run time per UAV.
+    envelope : str
+    """
+
+    uavs: np.ndarray
+    launch_s: np.ndarray
+    times: np.ndarray
+    tracking: np.ndarray
+    rotorpy: np.ndarray
+    error_max_m: dict
+    error_rms_m: dict
+    closest_m: dict
+    pairs_below_2r: dict
+    seconds_per_uav: float
+    envelope: str
+
+    def summary(self) -> dict:
+        """JSON-able figures, one key per model and figure."""
+        out = {"n_uavs": int(len(self.uavs)), "envelope": self.envelope,
+               "seconds_per_uav": self.seconds_per_uav}
+        for name, table in (("error_max_m", self.error_max_m), ("error_rms_m", self.error_rms_m),
+                            ("closest_m", self.closest_m), ("pairs_below_2r", self.pairs_below_2r)):
+            out.update({f"{key}_{name}": value for key, value in table.items()})
+        return out
+
+    def _display_items(self) -> list:
+        return [("UAVs", len(self.uavs)), ("envelope", self.envelope),
+                ("error max tracking / RotorPy (m)",
+                 f"{self.error_max_m['tracking']:.3f} / {self.error_max_m['rotorpy']:.3f}"),
+                ("closest tracking / RotorPy (m)",
+                 f"{self.closest_m['tracking']:.3f} / {self.closest_m['rotorpy']:.3f}"),
+                ("RotorPy s per UAV", self.seconds_per_uav)]
+
+
+def closest_flown_uavs(schedule: Any, n_uavs: int = 40, collision_radius: float = COLLISION_RADIUS
+                       ) -> np.ndarray:
+    """The UAVs of the pairs that come closest when the schedule is flown in calm air.
+
+    Beyond the paper. The schedule is flown by the tracking autopilot in the
+    ``calm`` envelope and checked at every 50 Hz step
+    (:func:`.flight_check.check_tracked`); its pairs are ranked by their
+    closest approach, and their UAVs taken in turn until ``n_uavs`` are found
+    (the reach doubles until enough pairs are). Any time grid of the paths.
+    """
+    from .._checks import positive_int
+    from .flight_check import check_tracked
+    from .tracked import fly_tracked
+
+    flight = fly_tracked(schedule, "calm", 0)
+    want = min(positive_int(n_uavs, "n_uavs"), flight.n_uavs)
+    reach = 2.0 * collision_radius + 1.0
+    while True:
+        check = check_tracked(flight, collision_radius, reach=reach)
+        if np.unique(check.pairs).size >= want or reach > 1e3:
+            break
+        reach *= 2.0
+    chosen: list = []
+    for k in np.argsort(check.pair_min_m, kind="stable"):
+        for u in check.pairs[k].tolist():
+            if u not in chosen and len(chosen) < want:
+                chosen.append(u)
+    return np.array(chosen, dtype=np.int64)
+
+
+def compare_tracking_with_rotorpy(schedule: Any, uavs: Any = None, envelope: Any = "default",
+                                  collision_radius: float = COLLISION_RADIUS, *,
+                                  flight_seed: int = 0, n_uavs: int = 40) -> TrackingComparison:
+    """Fly some UAVs of a schedule with the tracking autopilot and with RotorPy; compare.
+
+    Beyond the paper: RotorPy's SE(3) controller (Lee, Leok and McClamroch
+    2010), at its default gains, on the AscTec Hummingbird it ships, is the
+    cross-check of the tracking autopilot. Both fly the same smooth reference
+    (the cubic spline through the samples, :func:`.autopilot.smooth_reference`,
+    with its acceleration fed forward, and its jerk for RotorPy) through the
+    same gusts: the tracking autopilot's flight is run first, and the air it
+    met at every step is RotorPy's too. The envelope's navigation error is
+    left out of both (RotorPy's controller flies on the true state), and the
+    launches are rounded to the 0.02 s steps for both. The UAVs flown are by
+    default those of the pairs that come closest (:func:`closest_flown_uavs`).
+
+    Returns
+    -------
+    TrackingComparison
+    """
+    from dataclasses import replace
+
+    from .autopilot import smooth_reference
+    from .envelopes import envelope as make_envelope
+    from .flight_check import check_tracked
+    from .flown import schedule_arrays
+    from .tracked import fly_tracked
+
+    _rotorpy()
+    launch, pos, t, flight_s = schedule_arrays(schedule)
+    n = pos.shape[0]
+    chosen = (closest_flown_uavs(schedule, n_uavs, collision_radius) if uavs is None
+              else np.asarray(uavs, dtype=np.int64).ravel())
+    if (chosen.size == 0 or chosen.min() < 0 or chosen.max() >= n
+            or np.unique(chosen).size != chosen.size):
+        raise InputError(f"uavs must be distinct indices in [0, {n - 1}]")
+    given = make_envelope(envelope)
+    env = replace(make_envelope(given, nav_noise_m=0.0, nav_bias_m=0.0, launch_jitter_s=0.0),
+                  name=f"{given.name} without navigation error or jitter")
+    h = 0.02
+    sub = (np.round(launch[chosen] / h) * h, pos[chosen], t, flight_s[chosen])
+    reference = smooth_reference(sub[1], t, sub[3])
+    winds = {k: None for k in range(chosen.size)}
+    ours = fly_tracked(sub, env, flight_seed, reference=reference, winds=winds)
+    theirs = np.empty_like(ours.positions)
+    seconds = 0.0
+    for k in range(chosen.size):
+        track, took = fly_rotorpy_smooth(reference, k, int(ours.n_steps[k]), h, winds[k])
+        theirs[ours.start[k]:ours.start[k + 1]] = track
+        seconds += took
+    err_max, err_rms, closest, below = {}, {}, {}, {}
+    for name, flat in (("tracking", ours.positions), ("rotorpy", theirs)):
+        flown = replace(ours, positions=flat)
+        e = _error_to_plan(flown, sub[1], t)
+        err_max[name], err_rms[name] = float(e.max()), float(np.sqrt((e ** 2).mean()))
+        check = check_tracked(flown, collision_radius)
+        closest[name], below[name] = float(check.closest_m), int(check.n_pairs_below_2r)
+    return TrackingComparison(chosen, ours.launch_s, ours.times, ours.dense(),
+                              replace(ours, positions=theirs).dense(), err_max, err_rms,
+                              closest, below, seconds / chosen.size, env.name)
+
+
+def _error_to_plan(flight, positions: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """Every step's distance to the planned path (straight between samples), UAV after UAV."""
+    out = []
+    for i in range(flight.n_uavs):
+        tau = np.minimum(np.arange(flight.n_steps[i] + 1) * flight.time_step, flight.flight_s[i])
+        plan = np.stack([np.interp(tau, times, positions[i, :, c]) for c in range(3)], axis=-1)
+        out.append(np.sqrt(((flight.track(i) - plan) ** 2).sum(-1)))
+    return np.concatenate(out)

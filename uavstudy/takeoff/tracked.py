@@ -153,7 +153,7 @@ class TrackedFlight(SummaryDisplay):
 
 
 def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference=None,
-                **autopilot: float) -> TrackedFlight:
+                winds: dict | None = None, **autopilot: float) -> TrackedFlight:
     """Fly a schedule with the tracking autopilot through one draw of an envelope's air.
 
     Beyond the paper (the module notes).
@@ -171,6 +171,10 @@ def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference
     reference : SmoothReference, optional
         The paths' smooth reference (:func:`.autopilot.smooth_reference`),
         computed once per plan and passed again for every draw.
+    winds : dict, optional
+        Filled with ``uav -> (n_steps, 3)`` arrays: the air's velocity at each
+        step of those UAVs (its keys say which), for a cross-check flown
+        through the same air.
     **autopilot
         Gains, limits and vehicle (:func:`.autopilot.autopilot_parameters`).
 
@@ -229,6 +233,10 @@ def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference
     err_max = np.empty(n)
     err_sq = 0.0
     none = np.zeros((0, NORMALS_PER_FIX))
+    no_wind = np.zeros((0, 3))
+    if winds is not None:
+        for i in list(winds):
+            winds[int(i)] = np.zeros((int(steps[int(i)]), 3))
     for i in range(n):
         bk, coef = ref.pieces(i)
         if noisy:
@@ -238,7 +246,8 @@ def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference
             xi = none
         e_max, e_sq, ok = fly_uav(out[start[i]:start[i + 1]], int(steps[i]), float(phase[i]),
                                   bk, coef,
-                                  float(flight[i]), t, pos[i], prm, base, int(tick0[i]), xi)
+                                  float(flight[i]), t, pos[i], prm, base, int(tick0[i]), xi,
+                                  no_wind if winds is None or i not in winds else winds[i])
         if not ok:
             raise InputError(f"the flight of UAV {i} diverged; use gentler gains or a smaller "
                              f"time_step")
