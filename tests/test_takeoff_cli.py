@@ -42,9 +42,11 @@ def test_it_writes_the_three_files_of_the_format(small, tmp_path, capsys, planne
     assert code == 0 and err == ""
     summary = json.loads(out)
     for key in ("takeoff_makespan_s", "mission_makespan_s", "lower_bound_s", "closest_m",
-                "n_pairs_below_threshold", "safe", "settings", "planning_s", "verification_s"):
+                "n_pairs_below_threshold", "safe_as_planned", "settings", "planning_s",
+                "verification_s"):
         assert key in summary, key
-    assert summary["safe"] and summary["safe_within_tolerance"]
+    assert summary["safe_as_planned"] and summary["safe_as_planned_within_tolerance"]
+    assert "safe" not in summary and "safe_within_tolerance" not in summary
     assert summary["lower_bound_s"] <= summary["takeoff_makespan_s"] + 1e-9
     launch = json.loads((out_dir / "launch.json").read_text())
     assert len(launch["launch_s"]) == len(launch["flight_s"]) == 40
@@ -61,7 +63,8 @@ def test_it_writes_the_three_files_of_the_format(small, tmp_path, capsys, planne
 def test_text_output_and_force(small, tmp_path, capsys):
     out_dir = tmp_path / "plan"
     code, out, _ = _run(capsys, "--data", small, "--planner", "dsatur", "--out-dir", out_dir)
-    assert code == 0 and "dsatur take-off of 40 UAVs" in out and "safe in continuous time" in out
+    assert code == 0 and "dsatur take-off of 40 UAVs" in out
+    assert "safe as planned in continuous time" in out
     before = (out_dir / "launch.json").read_text()
     code, _, err = _run(capsys, "--data", small, "--planner", "launch-offsets", "--out-dir",
                         out_dir)
@@ -145,7 +148,7 @@ def test_climb_offsets_take_off_in_at_most_half_the_unchanged_bound(default_runs
 @pytest.mark.slow
 def test_random_launch_errors_within_half_a_second_stay_safe_on_the_default_swarm(default_runs):
     folder, summary = default_runs["launch-offsets-tol"]
-    assert summary["safe_within_tolerance"]
+    assert summary["safe_as_planned_within_tolerance"]
     launch = np.array(json.loads((folder / "launch.json").read_text())["launch_s"])
     rng = np.random.default_rng(0)
     for _ in range(3):
@@ -153,19 +156,26 @@ def test_random_launch_errors_within_half_a_second_stay_safe_on_the_default_swar
         assert takeoff_checker.check(folder, launch_s=moved)["pairs_below"] == []
 
 
-def test_fly_writes_the_flown_paths_and_their_closest_approach(small, tmp_path, capsys):
+def test_fly_writes_one_draw_of_the_air_that_anyone_can_recount(small, tmp_path, capsys):
     out_dir = tmp_path / "plan"
     code, out, _ = _run(capsys, "--data", small, "--planner", "launch-offsets", "--out-dir",
-                        out_dir, "--fly", "--budget", "5", "--json")
+                        out_dir, "--fly", "--budget", "5", "--flight-seed", "4", "--envelope",
+                        "gusty", "--json")
     summary = json.loads(out)
     assert code == 0 and (out_dir / "flown.npz").is_file()
-    flown = load_trajectories(out_dir / "flown.npz")
-    planned = load_trajectories(out_dir / "paths.npz")
-    assert flown.positions.shape == planned.positions.shape
-    error = np.sqrt(((flown.positions - planned.positions) ** 2).sum(-1))
-    assert 0 < error.max() < 2.0  # it tracks the path, not exactly
-    assert summary["flown_pairs_below_2r"] >= 0 and summary["flown_closest_m"] > 0
-    assert "as flown" in summary["flown_checked"]
+    flown = summary["flown_one_draw"]
+    assert flown["flight_seed"] == 4 and flown["envelope"]["name"] == "gusty"
+    assert "true state" in flown["checked"] and "risk" in flown["note"]
+    assert 0 < flown["max_tracking_error_m"] < 2.0  # it tracks the path, not exactly
+    recount = takeoff_checker.recount_draw(out_dir / "flown.npz")
+    assert len(recount["pairs_below"]) == flown["pairs_below_2r"]
+    assert recount["closest_m"] == pytest.approx(flown["min_separation_m"], abs=1e-9)
+    with np.load(out_dir / "flown.npz") as z:
+        np.testing.assert_allclose(np.diff(z["times"]), 0.02, atol=1e-9)  # every 50 Hz step
+    # the flight's seed is its own: another search seed plans otherwise, flies the same air
+    code, out, _ = _run(capsys, "--data", small, "--planner", "dsatur", "--out-dir",
+                        tmp_path / "d", "--fly", "--seed", "9", "--json")
+    assert code == 0 and json.loads(out)["flown_one_draw"]["flight_seed"] == 0
 
 
 def test_the_same_parameters_give_the_same_bytes(small, tmp_path, capsys):

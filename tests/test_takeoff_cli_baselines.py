@@ -1,12 +1,11 @@
 """``uavstudy takeoff --planner orca | layers`` and ``--fly``: files an independent checker reads.
 
 The checker (``tests/takeoff_checker.py``) imports numpy and json only: it
-reads ``launch.json`` and ``paths.npz`` (or ``flown.npz`` put in their place)
-and finds every pair below the threshold by dense resampling and exact
-segment minima, its own way.
+reads ``launch.json`` and ``paths.npz`` and finds every pair below the
+threshold by dense resampling and exact segment minima, its own way; it
+recounts the draw that ``--fly`` keeps in ``flown.npz`` from that file alone.
 """
 import json
-import shutil
 import sys
 
 import numpy as np
@@ -30,18 +29,11 @@ def _run(capsys, *argv):
     return run_cli(capsys, "takeoff", *argv)
 
 
-def _as_paths(folder, npz, tmp_path, name):
-    """A folder whose paths.npz is ``npz``, beside the same launch.json."""
-    other = tmp_path / name
-    other.mkdir()
-    shutil.copy(folder / "launch.json", other / "launch.json")
-    shutil.copy(npz, other / "paths.npz")
-    return other
-
-
 def test_the_baselines_are_planners_of_the_command_line():
     assert set(cli.BASELINES) == {"orca", "layers"}
-    assert set(cli.ON_GRID) <= set(cli.PLANNERS + cli.BASELINES)
+    from uavstudy.takeoff import ENVELOPES
+
+    assert cli.ENVELOPES == tuple(ENVELOPES)
 
 
 @pytest.mark.parametrize("planner, extra", [("orca", ["--margin", "0.1"]),
@@ -62,7 +54,7 @@ def test_a_baseline_writes_the_three_files_and_the_checker_agrees(small, tmp_pat
     assert max(launch["flight_s"]) <= paths.times[-1] + 1e-9
     check = takeoff_checker.check(out_dir)
     assert len(check["pairs_below"]) == summary["n_pairs_below_threshold"]
-    assert summary["safe"] == (check["pairs_below"] == [])
+    assert summary["safe_as_planned"] == (check["pairs_below"] == [])
     assert check["closest_m"] == pytest.approx(summary["closest_m"], abs=1e-9)
     assert summary["lower_bound_s"] is None  # the paths changed: no bound of ours applies
     assert summary["baseline"]["n_reached"] <= 30
@@ -76,9 +68,9 @@ def test_layers_keep_2r_as_planned_and_orca_reports_its_pad_pairs(small, tmp_pat
                             tmp_path / planner, "--json")
         summary = json.loads(out)
         if planner == "layers":
-            assert summary["safe"] and summary["baseline"]["n_waves"] >= 1
+            assert summary["safe_as_planned"] and summary["baseline"]["n_waves"] >= 1
         else:  # launched at once, the pads closer than 2R are below 2R at the launch
-            assert summary["baseline"]["pad_pairs"] > 0 and not summary["safe"]
+            assert summary["baseline"]["pad_pairs"] > 0 and not summary["safe_as_planned"]
 
 
 @pytest.mark.parametrize("planner", ["dsatur", "launch-offsets", "layers"])
@@ -88,29 +80,27 @@ def test_flown_npz_shows_the_summary_numbers_to_the_independent_checker(small, t
     code, out, _ = _run(capsys, "--data", small, "--planner", planner, "--out-dir", out_dir,
                         "--fly", "--budget", "5", "--json")
     assert code == 0
-    summary = json.loads(out)
-    flown = load_trajectories(out_dir / "flown.npz")
-    planned = load_trajectories(out_dir / "paths.npz")
-    np.testing.assert_array_equal(flown.times, planned.times)  # the clock of paths.npz
-    error = np.sqrt(((flown.positions - planned.positions) ** 2).sum(-1))
-    assert 0 < error.max() < 2.0
-    folder = _as_paths(out_dir, out_dir / "flown.npz", tmp_path, "flown")
-    check = takeoff_checker.check(folder, threshold=1.0)  # 2R, as flown
-    assert len(check["pairs_below"]) == summary["flown_pairs_below_2r"]
-    assert check["closest_m"] == pytest.approx(summary["flown_closest_m"], abs=1e-9)
-    assert "as flown" in summary["flown_checked"]
+    flown = json.loads(out)["flown_one_draw"]
+    with np.load(out_dir / "flown.npz") as z:
+        n_uavs = z["positions"].shape[0]
+        launched = z["launch_s"]
+    assert n_uavs == 30 and flown["envelope"]["name"] == "default"
+    planned = np.array(json.loads((out_dir / "launch.json").read_text())["launch_s"])
+    assert np.all(np.abs(launched - planned) < 0.02 + 1e-9)  # at the autopilot's next step
+    check = takeoff_checker.recount_draw(out_dir / "flown.npz")  # 2R, on the true state
+    assert len(check["pairs_below"]) == flown["pairs_below_2r"]
+    assert check["closest_m"] == pytest.approx(flown["min_separation_m"], abs=1e-9)
 
 
-def test_fly_without_gusts_or_noise_flies_closer_to_the_plan(small, tmp_path, capsys):
+def test_fly_in_calm_air_flies_closer_to_the_plan(small, tmp_path, capsys):
     errors = {}
-    for name, knobs in (("calm", ["--wind-gust", "0", "--sensor-noise", "0"]),
-                        ("default", [])):
+    for name in ("calm", "default"):
         code, out, _ = _run(capsys, "--data", small, "--planner", "dsatur", "--out-dir",
-                            tmp_path / name, "--fly", "--json", *knobs)
-        summary = json.loads(out)
-        assert code == 0 and summary["flown_params"]["wind_gust"] == (0.0 if knobs else 0.5)
-        errors[name] = summary["flown_error_rms_m"]
-    assert errors["calm"] < errors["default"]
+                            tmp_path / name, "--fly", "--json", "--envelope", name)
+        flown = json.loads(out)["flown_one_draw"]
+        assert code == 0 and flown["envelope"]["gust_sd_m_s"] == (0.0 if name == "calm" else 0.5)
+        errors[name] = flown["rms_tracking_error_m"]
+    assert errors["calm"] < errors["default"] / 3
 
 
 def test_orca_at_another_schedules_launch_times(small, tmp_path, capsys):
@@ -156,20 +146,19 @@ def _no_launches(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--planner", "rrt"], "invalid choice: 'rrt'"),
     (["--planner", "orca", "--margin", "-0.5"], "--margin must be"),
-    (["--planner", "layers", "--fly", "--wind-gust", "25"], "wind_gust must be"),
-    (["--planner", "layers", "--fly", "--wind-gust", "-1"], "wind_gust must be"),
-    (["--planner", "dsatur", "--fly", "--sensor-noise", "11"], "sensor_noise must be"),
-    (["--planner", "dsatur", "--wind-gust", "1"], "apply only with --fly"),
+    (["--planner", "layers", "--fly", "--envelope", "stormy"], "invalid choice: 'stormy'"),
+    (["--planner", "layers", "--fly", "--flight-seed", "-1"], "--flight-seed must be"),
+    (["--planner", "dsatur", "--envelope", "calm"], "apply only with --fly"),
+    (["--planner", "dsatur", "--flight-seed", "3"], "apply only with --fly"),
     (["--planner", "orca", "--launch-tolerance", "0.5"], "only to the take-off planners"),
     (["--planner", "layers", "--orca-launches", "x.json"], "only to --planner orca"),
     (["--planner", "orca", "--layers-launch", "at_once"], "only to --planner layers"),
-    (["--planner", "launch-offsets", "--fly", "--rotorpy", "2"], "on the sample grid"),
     (["--planner", "dsatur", "--fly", "--rotorpy", "-2"], "--rotorpy must be"),
 ])
 def test_bad_input_gets_one_line_and_exit_status_2(small, tmp_path, capsys, argv, message):
     out_dir = tmp_path / "plan"
     argv = ["--data", str(small), *argv, "--out-dir", str(out_dir)]
-    if "rrt" in argv:
+    if "rrt" in argv or "stormy" in argv:
         with pytest.raises(SystemExit) as exit_:
             main(["takeoff", *argv])
         code, err = exit_.value.code, capsys.readouterr().err

@@ -15,7 +15,7 @@ PLANNERS = ("dsatur", "batch-offsets", "launch-offsets", "climb-offsets")
 # The practitioners' baselines (uavstudy.takeoff.orca and .layers): they change the paths.
 BASELINES = ("orca", "layers")
 LAYER_LAUNCH = ("waves", "at_once")
-ON_GRID = ("dsatur", "orca", "layers")  # planners whose launch times fall on the sample grid
+ENVELOPES = ("calm", "default", "gusty")  # uavstudy.takeoff.ENVELOPES
 CAP_S = 3600.0
 DEFAULT_BUDGET = 60
 CLIMB_HEIGHT = 0.0
@@ -32,9 +32,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "to the launch tolerance. Writes DIR/launch.json (launch_s and flight_s, "
                     "one number per UAV), DIR/paths.npz (the planned paths on their flight "
                     "clock) and DIR/summary.json (makespans, a proven lower bound, the "
-                    "closest approach, timings). The baselines orca and layers change the "
-                    "paths and write the same three files; --fly adds DIR/flown.npz (the "
-                    "positions as flown, on the clock of paths.npz). "
+                    "closest approach, timings; its safety keys say safe_as_planned). The "
+                    "baselines orca and layers change the paths and write the same three "
+                    "files; --fly adds DIR/flown.npz (one draw of the air, every UAV's true "
+                    "position at every 50 Hz step). "
                     f"The take-off may last {CAP_S:g} s at most: "
                     "a margin that the pads alone make longer is refused.")
     p.add_argument("--data", required=True, metavar="FILE",
@@ -54,7 +55,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--launch-tolerance", type=float_arg, default=0.0, metavar="S",
                    help="seconds by which every launch may err, >= 0 (default: 0)")
     p.add_argument("--seed", type=int_arg, default=0, metavar="S",
-                   help="seed of the local search (and of --fly's gusts), >= 0 (default: 0)")
+                   help="seed of the local search, >= 0 (default: 0); --fly's air has its "
+                        "own, --flight-seed")
     p.add_argument("--budget", type=int_arg, default=DEFAULT_BUDGET, metavar="N",
                    help=f"rounds of squeaky-wheel reordering, >= 0 (default: {DEFAULT_BUDGET})")
     p.add_argument("--climb-height", type=float_arg, default=None, metavar="H",
@@ -70,19 +72,22 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="layers: the fewest launch waves the pads need, or every UAV at once "
                         "(default: waves)")
     p.add_argument("--fly", action="store_true",
-                   help="also fly the schedule through chapter 1's flight model (one random "
-                        "stream per UAV, seeded by --seed): DIR/flown.npz and the closest "
-                        "approach and the pairs below 2R as flown in the summary")
-    p.add_argument("--wind-gust", type=float_arg, default=None, metavar="W",
-                   help="--fly: standard deviation of each gust component, m/s, in [0, 20] "
-                        "(default: chapter 1's 0.5)")
-    p.add_argument("--sensor-noise", type=float_arg, default=None, metavar="N",
-                   help="--fly: standard deviation of the position-sensor noise, metres, in "
-                        "[0, 10] (default: chapter 1's 0.02)")
+                   help="also fly one draw of the air with the tracking autopilot (the "
+                        "envelope --envelope, the flight seed --flight-seed) and check it on "
+                        "the true state at every 50 Hz step: DIR/flown.npz (every UAV's true "
+                        "position at every step, the format of uavstudy fly --keep) and that "
+                        "draw's closest approach and pairs below 2R in the summary. One draw "
+                        "states no risk: uavstudy fly --plan DIR flies many")
+    p.add_argument("--envelope", default=None, choices=ENVELOPES,
+                   help="--fly: the air (uavstudy fly --help tabulates them; default: "
+                        "default)")
+    p.add_argument("--flight-seed", type=int_arg, default=None, metavar="S",
+                   help="--fly: seed of the draw of the air, >= 0, separate from --seed "
+                        "(default: 0)")
     p.add_argument("--rotorpy", type=int_arg, default=0, metavar="K",
-                   help="--fly: also fly the K UAVs whose planned paths come closest through "
-                        "RotorPy and compare (needs the extra rotorpy; about a minute per "
-                        "UAV; default: 0, none)")
+                   help="--fly: also fly the K UAVs of the closest pairs with RotorPy's SE(3) "
+                        "controller in the same gusts and compare (needs the extra rotorpy; "
+                        "about a minute per UAV; default: 0, none)")
     p.add_argument("--out-dir", required=True, metavar="DIR",
                    help="a new folder for the three files (its parent must exist)")
     p.add_argument("--force", action="store_true",
@@ -114,14 +119,12 @@ def _check(args: argparse.Namespace) -> None:
         raise InputError("--orca-launches applies only to --planner orca")
     if args.layers_launch != "waves" and args.planner != "layers":
         raise InputError("--layers-launch applies only to --planner layers")
-    if not args.fly and (args.wind_gust is not None or args.sensor_noise is not None
+    if not args.fly and (args.envelope is not None or args.flight_seed is not None
                          or args.rotorpy):
-        raise InputError("--wind-gust, --sensor-noise and --rotorpy apply only with --fly")
-    _flight_knobs(args)  # gusts and noise in their ranges, one line
+        raise InputError("--envelope, --flight-seed and --rotorpy apply only with --fly")
+    if args.flight_seed is not None:
+        positive_int(args.flight_seed, "--flight-seed", minimum=0)
     positive_int(args.rotorpy, "--rotorpy", minimum=0)
-    if args.rotorpy and args.planner not in ON_GRID:
-        raise InputError(f"--rotorpy needs launch times on the sample grid: --planner "
-                         f"{', '.join(ON_GRID)}")
     if args.planner == "orca":
         from ..takeoff.orca import _pyrvo
 
@@ -146,16 +149,6 @@ def _check(args: argparse.Namespace) -> None:
         names = ["launch.json", "paths.npz", "summary.json"] + (["flown.npz"] if args.fly
                                                                  else [])
         writable_targets([out / n for n in names], "--out-dir", args.force, folder=out)
-
-
-def _flight_knobs(args: argparse.Namespace) -> dict:
-    """The flight model's parameters that --fly sets (checked against their ranges)."""
-    from ..data.flight import flight_parameters
-
-    given = {k: v for k, v in (("wind_gust", args.wind_gust),
-                               ("sensor_noise", args.sensor_noise)) if v is not None}
-    knobs = flight_parameters(**{k: v for k, v in given.items()})
-    return {k: knobs[k] for k in ("wind_gust", "sensor_noise")}
 
 
 def _orca_launches(path: str, n_uavs: int):
@@ -205,22 +198,33 @@ def _baseline(args: argparse.Namespace, swarm):
 
 
 def _fly(args: argparse.Namespace, schedule) -> tuple:
-    """The schedule through chapter 1's flight model, checked at 2R as flown (exact)."""
-    from ..takeoff.flown import FLOWN_CHECK, closest_exact, fly_takeoff
+    """One draw of the air with the tracking autopilot, checked at 2R on the true state."""
+    from ..takeoff import check_tracked, fly_tracked
+    from ..takeoff.acceptance import CHECKED, draw_record, write_draw
 
-    flown = fly_takeoff(schedule, args.collision_radius, seed=args.seed, verify=closest_exact,
-                        **_flight_knobs(args))
-    out = flown.summary()
-    out["flown_checked"] = ("as flown through chapter 1's closed-loop model, " + FLOWN_CHECK
-                            + ", at 2R")
-    out["flown_params"] = {k: flown.flight_params[k] for k in ("wind_gust", "sensor_noise")}
+    env, seed = args.envelope or "default", args.flight_seed or 0
+    flight = fly_tracked(schedule, env, seed)
+    radius = args.collision_radius
+    check = check_tracked(flight, radius, reach=2.0 * radius + max(0.5, args.margin))
+    figures = {**draw_record(0, flight, check), "envelope": flight.envelope.parameters(),
+               "checked": CHECKED,
+               "note": "one draw of the air: no statement of safety as flown, which needs a "
+                       "risk over many draws (uavstudy fly --plan DIR)"}
+    figures.pop("draw")
+    out = {"flown_one_draw": figures}
     if args.rotorpy:
-        from ..takeoff.rotorpy import compare_with_rotorpy
+        from ..takeoff.rotorpy import compare_tracking_with_rotorpy
 
-        out["rotorpy"] = compare_with_rotorpy(schedule, None, args.collision_radius,
-                                              seed=args.seed, n_uavs=args.rotorpy,
-                                              **_flight_knobs(args)).summary()
-    return flown, out
+        out["rotorpy"] = compare_tracking_with_rotorpy(schedule, None, env, radius,
+                                                       flight_seed=seed,
+                                                       n_uavs=args.rotorpy).summary()
+    return (lambda path: write_draw(path, flight, check)), out
+
+
+def _as_planned(summary: dict) -> dict:
+    """The planned check's keys, named as such: "safe" alone is said of no schedule."""
+    names = {"safe": "safe_as_planned", "safe_within_tolerance": "safe_as_planned_within_tolerance"}
+    return {names.get(k, k): v for k, v in summary.items()}
 
 
 def _takeoff(args: argparse.Namespace) -> int:
@@ -239,14 +243,14 @@ def _takeoff(args: argparse.Namespace) -> int:
                           seed=args.seed, budget=args.budget, climb_height=args.climb_height,
                           join_time=args.join_time)
         schedule, summary = run.schedule, run.summary()
-    summary = {"data": str(args.data), **summary}
+    summary = {"data": str(args.data), **_as_planned(summary)}
     flown = None
     if args.fly:
         flown, figures = _fly(args, schedule)
         summary.update(figures)
     source = paths if args.planner not in ("climb-offsets",) + BASELINES else None
     written = schedule.save(args.out_dir, summary, force=args.force, source=source,
-                            flown=None if flown is None else flown.positions)
+                            flown=flown)
     summary["written_files"] = [str(p) for p in written]
     if args.json:
         emit_json(summary)
@@ -269,10 +273,11 @@ def _print_text(s: dict) -> None:
         print(f"                lower bound for the unchanged paths "
               f"{s['unchanged_lower_bound_s']:.2f} s")
     closest = "none within reach" if s["closest_m"] is None else f"{s['closest_m']:.6f} m"
-    state = "safe" if s["safe"] else f"NOT safe: {s['n_pairs_below_threshold']} pairs below"
+    state = ("safe as planned" if s["safe_as_planned"]
+             else f"NOT safe as planned: {s['n_pairs_below_threshold']} pairs below")
     print(f"  check         {state} in continuous time; closest approach {closest}")
     if st["launch_tolerance_s"] > 0:
-        tol = ("safe" if s["safe_within_tolerance"] else
+        tol = ("safe" if s["safe_as_planned_within_tolerance"] else
                f"{s['n_pairs_unsafe_within_tolerance']} pairs unsafe")
         print(f"                under launch errors within {st['launch_tolerance_s']:g} s: {tol}")
     if "baseline" in s:
@@ -280,15 +285,18 @@ def _print_text(s: dict) -> None:
         print(f"  {s['planner']:<13} {b['n_reached']}/{s['n_uavs']} UAVs reach their goal; "
               f"{b['pad_pairs']} pad pairs below 2R, {b['pairs_below_2r_beyond_pads']} pairs "
               f"beyond them")
-    if "flown_closest_m" in s:
-        print(f"  as flown      closest {s['flown_closest_m']:.6f} m; "
-              f"{s['flown_pairs_below_2r']} pairs below 2R; tracking error max "
-              f"{s['flown_error_max_m']:.3f} m")
+    if "flown_one_draw" in s:
+        f = s["flown_one_draw"]
+        print(f"  one draw      in the {f['envelope']['name']!r} envelope (flight seed "
+              f"{f['flight_seed']}): closest {f['min_separation_m']:.6f} m; "
+              f"{f['pairs_below_2r']} pairs below 2R; tracking error max "
+              f"{f['max_tracking_error_m']:.3f} m (a risk needs uavstudy fly)")
     if "rotorpy" in s:
         r = s["rotorpy"]
         print(f"  RotorPy       {r['n_uavs']} closest UAVs: tracking error max "
-              f"{r['model_error_max_m']:.3f} m (chapter 1) / {r['rotorpy_error_max_m']:.3f} m "
-              f"(RotorPy); closest {r['model_closest_m']:.3f} / {r['rotorpy_closest_m']:.3f} m")
+              f"{r['tracking_error_max_m']:.3f} m (tracking autopilot) / "
+              f"{r['rotorpy_error_max_m']:.3f} m (RotorPy); closest "
+              f"{r['tracking_closest_m']:.3f} / {r['rotorpy_closest_m']:.3f} m")
     bound_s = f", bound {s['lower_bound']['seconds']:.2f}" if "lower_bound" in s else ""
     print(f"  seconds       planning {s['planning_s']:.2f}, verification "
           f"{s['verification_s']:.2f}{bound_s}")

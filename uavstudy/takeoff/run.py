@@ -4,7 +4,7 @@ Beyond the paper. :func:`run_takeoff` plans a schedule with one of the
 planners, verifies it in continuous time (as planned, and under its launch
 tolerance), bounds it from below on the same paths, and, for the
 climb-first paths, also on the unchanged ones; optionally it flies the
-schedule through chapter 1's closed-loop flight model. The forbidden shifts
+schedule through one draw of the air with the tracking autopilot. The forbidden shifts
 of a set of paths are computed once and shared by the planner and the
 bound. Before any of that, the margin is checked against the cap on the
 take-off from the pads alone (:func:`.bounds.pad_wait_bound`).
@@ -42,9 +42,10 @@ class TakeoffRun:
     planning_s : float
         Forbidden shifts and planning, seconds.
     flown : dict or None
-        With ``fly``: ``positions`` (as flown, on the flight clock),
-        ``closest_m`` and ``pairs_below_2r`` (checked in continuous time
-        between the flown samples, at the threshold ``2R``).
+        With ``fly``: one draw of the air flown by the tracking autopilot
+        (:func:`.tracked.fly_tracked`), ``flight`` and ``check`` (on the true
+        state at every 50 Hz step, at ``2R``: :func:`.flight_check.check_tracked`),
+        ``closest_m``, ``pairs_below_2r`` and the envelope's name.
     climb : ClimbPaths or None
     """
 
@@ -71,11 +72,13 @@ class TakeoffRun:
                             "kept_minjerk_samples": list(self.climb.kept),
                             "kept_length_share_median": float(ch["kept_length_share"].median())}
         if self.flown is not None:
-            out["flown_closest_m"] = self.flown["closest_m"]
-            out["flown_pairs_below_2r"] = self.flown["pairs_below_2r"]
-            out["flown_checked"] = ("as flown through chapter 1's closed-loop model with its "
-                                    "default gusts and sensor noise; straight flight between "
-                                    "the flown samples, at 2R")
+            from .acceptance import CHECKED
+
+            out["flown_one_draw"] = {"envelope": self.flown["envelope"],
+                                     "flight_seed": self.flown["flight_seed"],
+                                     "min_separation_m": self.flown["closest_m"],
+                                     "pairs_below_2r": self.flown["pairs_below_2r"],
+                                     "checked": CHECKED}
         return out
 
 
@@ -94,7 +97,8 @@ def check_margin(positions, times, flight_s, threshold: float, launch_tolerance:
 def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: float = 0.0,
                 seed: int = 0, budget: int | None = None, climb_height: float | None = None,
                 join_time: float | None = None, cap: float = TAKEOFF_CAP_S,
-                fly: bool = False) -> TakeoffRun:
+                fly: bool = False, envelope: str = "default",
+                flight_seed: int = 0) -> TakeoffRun:
     """Plan a take-off, verify it, bound it and (``fly``) fly it.
 
     Parameters
@@ -110,7 +114,9 @@ def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: floa
     climb_height, join_time
         Of the climb-first profile (``climb-offsets`` only).
     fly : bool
-        Also fly the schedule through chapter 1's flight model (seeded by ``seed``).
+        Also fly one draw of the air with the tracking autopilot.
+    envelope, flight_seed
+        That draw's air and seed (separate from the search's ``seed``).
 
     Returns
     -------
@@ -150,21 +156,23 @@ def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: floa
         raise RuntimeError(f"{planner} planned an unsafe schedule: UAVs {i} and {j}")
     unchanged = lower_bound(shifts, tol)
     bound = unchanged if own is shifts else lower_bound(own, tol)
-    flown = _fly(schedule, radius, seed) if fly else None
+    flown = _fly(schedule, radius, envelope, flight_seed) if fly else None
     return TakeoffRun(schedule, check, bound, unchanged, planning_s, flown, climb)
 
 
-def _fly(schedule: TakeoffSchedule, radius: float, seed: int) -> dict:
-    """The schedule through chapter 1's closed-loop model, checked at ``2R`` as flown.
+def _fly(schedule: TakeoffSchedule, radius: float, envelope, flight_seed: int) -> dict:
+    """One draw of the air with the tracking autopilot, checked at ``2R`` on the true state.
 
-    As ``uavstudy takeoff --fly`` does: one random stream per UAV
-    (:func:`.flown.fly_takeoff`) and the exact check for any launch times
-    (:func:`.flown.closest_exact`).
+    As ``uavstudy takeoff --fly`` does (:func:`.tracked.fly_tracked`,
+    :func:`.flight_check.check_tracked`).
     """
-    from .flown import closest_exact, fly_takeoff
+    from .flight_check import check_tracked
+    from .tracked import fly_tracked
 
-    flown = fly_takeoff(schedule, radius, seed=seed, verify=closest_exact)
-    closest = flown.closest_m
-    return {"positions": flown.positions,
+    flight = fly_tracked(schedule, envelope, flight_seed)
+    check = check_tracked(flight, radius)
+    closest = check.closest_m
+    return {"flight": flight, "check": check, "envelope": flight.envelope.name,
+            "flight_seed": int(flight_seed),
             "closest_m": None if not np.isfinite(closest) else closest,
-            "pairs_below_2r": flown.n_pairs_below_2r}
+            "pairs_below_2r": check.n_pairs_below_2r}

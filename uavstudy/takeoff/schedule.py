@@ -204,9 +204,10 @@ class TakeoffSchedule(SummaryDisplay):
         force : bool
         source : TrajectorySet, optional
             The set the paths come from (see :meth:`trajectories`).
-        flown : numpy.ndarray, optional
-            Positions as flown, the shape of :attr:`positions`: written to
-            ``flown.npz`` on the same flight clock.
+        flown : numpy.ndarray or callable, optional
+            Positions as flown, the shape of :attr:`positions`, written to
+            ``flown.npz`` on the same flight clock; or a writer ``flown(path)``
+            of that file (a kept draw, :func:`.acceptance.write_draw`).
 
         Returns
         -------
@@ -229,7 +230,9 @@ class TakeoffSchedule(SummaryDisplay):
         if summary is not None:
             text = json.dumps(summary, indent=1, default=json_default) + "\n"
             files[SUMMARY_FILE] = lambda p: p.write_text(text, encoding="utf-8")
-        if flown is not None:
+        if callable(flown):
+            files[FLOWN_FILE] = flown
+        elif flown is not None:
             files[FLOWN_FILE] = lambda p: self.with_positions(flown).trajectories().save(
                 p, format="npz")
         if folder.exists():  # --force: each file renamed into place once all are written
