@@ -106,3 +106,21 @@ def test_clopper_pearson_known_values():
         clopper_pearson(5, 4)
     with pytest.raises(InputError, match="missions"):
         clopper_pearson(0, 0)
+
+
+def test_the_methods_page_tabulates_the_library_envelopes():
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "book" / "methods.md").read_text()
+    rows = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if cells and cells[0] in ENVELOPES and len(cells) == 10:
+            rows[cells[0]] = [float(c) for c in cells[1:]]
+    assert set(rows) == set(ENVELOPES)
+    fields = ("gust_sd_m_s", "gust_time_constant_s", "gust_correlation", "wind_speed_m_s",
+              "nav_noise_m", "nav_bias_m", "nav_bias_time_constant_s", "fix_rate_hz",
+              "launch_jitter_s")
+    for name, values in rows.items():
+        e = envelope(name)
+        assert values == [getattr(e, f) for f in fields], name
