@@ -74,10 +74,10 @@ def test_a_safe_plan_exits_0_with_its_risk_and_envelope(apart, tmp_path, capsys)
     assert s["plan"]["planner"] == "test" and "true state" in s["checked"]
 
 
-def test_the_same_seed_gives_the_same_draws(apart, tmp_path, capsys):
-    for name in ("a", "b"):
-        assert run_cli(capsys, "fly", "--plan", apart, "--draws", "2", "--out-dir",
-                       tmp_path / name)[0] == 0
+def test_the_same_seed_gives_the_same_draws_on_any_number_of_workers(apart, tmp_path, capsys):
+    for name, workers in (("a", "1"), ("b", "2")):
+        assert run_cli(capsys, "fly", "--plan", apart, "--draws", "3", "--out-dir",
+                       tmp_path / name, "--workers", workers)[0] == 0
     a, b = ((tmp_path / n / "draws.csv").read_text().splitlines() for n in ("a", "b"))
     drop = slice(0, -2)  # the timing columns differ
     assert [r.split(",")[drop] for r in a] == [r.split(",")[drop] for r in b]

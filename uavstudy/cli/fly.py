@@ -86,6 +86,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="change the navigation bias's standard deviation, metres, in [0, 10]")
     p.add_argument("--launch-jitter", type=float_arg, default=None, metavar="S",
                    help="change the launch error's standard deviation, seconds, in [0, 10]")
+    p.add_argument("--workers", type=int_arg, default=1, metavar="W",
+                   help="processes that share the draws, >= 1; the result does not depend on "
+                        "it (default: 1)")
     p.add_argument("--out-dir", required=True, metavar="OUT",
                    help="a new folder for the files (its parent must exist)")
     p.add_argument("--force", action="store_true", help="replace the files of an existing OUT")
@@ -119,6 +122,7 @@ def _check(args: argparse.Namespace):
     from ..takeoff.schedule import read_schedule
 
     positive_int(args.draws, "--draws")
+    positive_int(args.workers, "--workers")
     positive_int(args.flight_seed, "--flight-seed", minimum=0)
     for k in args.keep:
         positive_int(k, "--keep", minimum=0, maximum=args.draws - 1)
@@ -143,7 +147,7 @@ def _fly(args: argparse.Namespace) -> int:
 
     schedule, env = _check(args)
     result = fly_plan(schedule, env, args.draws, args.flight_seed, ground=args.ground,
-                      keep=args.keep)
+                      keep=args.keep, workers=args.workers)
     summary = {**result.summary, "plan_dir": str(args.plan)}
     result = type(result)(result.draws, summary, result.kept)
     written = write_acceptance(result, args.out_dir, ground=args.ground, force=args.force)

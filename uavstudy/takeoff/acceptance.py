@@ -177,9 +177,29 @@ def acceptance_summary(draws, envelope, *, collision_radius: float, ground: str,
             "checked": CHECKED}
 
 
+def _fly_draws(schedule: tuple, env, draws, radius: float, ground: str, reach: float,
+               keep, reference, autopilot: dict, seed: int) -> tuple:
+    """Fly and check the given draws of one plan: their rows, and the kept flights and checks."""
+    from .autopilot import smooth_reference
+    from .flight_check import check_tracked
+    from .tracked import fly_tracked
+
+    launch, pos, t, flight_s = schedule
+    if reference is None:
+        reference = smooth_reference(pos, t, flight_s)
+    rows, kept = [], {}
+    for d in draws:
+        flight = fly_tracked(schedule, env, seed + d, reference=reference, **autopilot)
+        check = check_tracked(flight, radius, ground, reach=reach)
+        rows.append(draw_record(d, flight, check))
+        if d in keep:
+            kept[d] = (flight, check)
+    return rows, kept
+
+
 def fly_plan(schedule, envelope="default", draws: int = 10, flight_seed: int = 0, *,
              ground: str = "absent", collision_radius: float | None = None, keep=(),
-             progress=None, **autopilot: float) -> Acceptance:
+             workers: int = 1, **autopilot: float) -> Acceptance:
     """Fly a plan over ``draws`` independent draws of an envelope's air and check each.
 
     Beyond the paper (the module notes).
@@ -198,8 +218,9 @@ def fly_plan(schedule, envelope="default", draws: int = 10, flight_seed: int = 0
         ``R`` (default: the schedule's ``collision_radius_m``, else 0.5).
     keep : sequence of int
         Draws whose flight and check are kept in memory (for :func:`write_draw`).
-    progress : callable, optional
-        Called with each draw's row as it is done.
+    workers : int
+        Processes that share the draws (each draw depends on its seed only, so
+        the result is the same for any number).
     **autopilot
         :func:`.autopilot.autopilot_parameters`.
 
@@ -211,12 +232,11 @@ def fly_plan(schedule, envelope="default", draws: int = 10, flight_seed: int = 0
 
     from .autopilot import smooth_reference
     from .envelopes import envelope as make_envelope
-    from .flight_check import check_tracked
     from .flown import schedule_arrays
-    from .tracked import fly_tracked
 
     n_draws = positive_int(draws, "draws")
     seed = positive_int(flight_seed, "flight_seed", minimum=0)
+    n_workers = positive_int(workers, "workers")
     env = make_envelope(envelope)
     ground = choice(ground, "ground", ("absent", "present"))
     settings = getattr(schedule, "settings", {}) or {}
@@ -225,19 +245,29 @@ def fly_plan(schedule, envelope="default", draws: int = 10, flight_seed: int = 0
     keep = sorted({positive_int(k, "keep", minimum=0) for k in keep})
     if keep and keep[-1] >= n_draws:
         raise InputError(f"keep must name draws in [0, {n_draws - 1}], got {keep[-1]}")
-    launch, pos, t, flight_s = schedule_arrays(schedule)
-    reference = smooth_reference(pos, t, flight_s)
-    rows, kept = [], {}
-    for d in range(n_draws):
-        flight = fly_tracked((launch, pos, t, flight_s), env, seed + d, reference=reference,
-                             **autopilot)
-        check = check_tracked(flight, radius, ground,
-                              reach=2.0 * radius + max(0.5, float(settings.get("margin_m", 0.0))))
-        rows.append(draw_record(d, flight, check))
-        if d in keep:
-            kept[d] = (flight, check)
-        if progress is not None:
-            progress(rows[-1])
+    arrays = schedule_arrays(schedule)
+    launch, pos, t, flight_s = arrays
+    reach = 2.0 * radius + max(0.5, float(settings.get("margin_m", 0.0)))
+    common = (env, radius, ground, reach, set(keep))
+    if n_workers == 1 or n_draws == 1:
+        rows, kept = _fly_draws(arrays, env, range(n_draws), radius, ground, reach, set(keep),
+                                smooth_reference(pos, t, flight_s), autopilot, seed)
+    else:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        context = multiprocessing.get_context("fork" if "fork" in
+                                              multiprocessing.get_all_start_methods() else None)
+        chunks = [list(range(w, n_draws, n_workers)) for w in range(min(n_workers, n_draws))]
+        with ProcessPoolExecutor(len(chunks), mp_context=context) as pool:
+            futures = [pool.submit(_fly_draws, arrays, common[0], chunk, *common[1:], None,
+                                   autopilot, seed) for chunk in chunks]
+            rows, kept = [], {}
+            for f in futures:
+                got_rows, got_kept = f.result()
+                rows += got_rows
+                kept.update(got_kept)
+        rows.sort(key=lambda r: r["draw"])
     table = pd.DataFrame(rows, columns=list(DRAW_COLUMNS))
     plan = {"planner": getattr(schedule, "planner", None), "n_uavs": int(launch.size),
             "settings": dict(settings),
