@@ -15,8 +15,9 @@ ratios are the figures to compare):
 
 The plan is the default swarm's per-UAV schedule (``launch-offsets``) at a 0.5 m margin.
 
-Run: ``python benchmarks/bench_fly.py [--draws N]`` (N draws of ``uavstudy.takeoff.acceptance.
-fly_plan`` as a last line, default 4).
+Run: ``python benchmarks/bench_fly.py [--draws N]`` (N draws of ``uavstudy.takeoff.fly_plan``
+on 2 workers as a last line, default 4). Wall and CPU seconds are both printed: on a shared
+machine the CPU time of this process is the closer measure of one core's work.
 """
 from __future__ import annotations
 
@@ -41,12 +42,30 @@ def verdict(ok: bool) -> str:
     return "met" if ok else "MISSED"
 
 
-def one_hertz_check(flight, every: int):
-    """The 1 Hz continuous-time check of the same flight: its true state every ``every`` steps."""
+def one_hertz_samples(flight, every: int) -> tuple:
+    """The same flight's true state every ``every`` steps, and where each UAV is in the air."""
     dense = flight.dense("absent")[:, ::every]
-    air = np.isfinite(dense[..., 0])
-    return detect_collisions(np.nan_to_num(dense), threshold=1.0, active=air,
-                             time_model="linear")
+    return np.ascontiguousarray(np.nan_to_num(dense)), np.isfinite(dense[..., 0])
+
+
+def one_hertz_check(samples: tuple):
+    """The 1 Hz continuous-time check of those samples (straight between them), at 2R."""
+    positions, air = samples
+    return detect_collisions(positions, threshold=1.0, active=air, time_model="linear")
+
+
+def cpu_best_of(fn, repeat: int = 3) -> float:
+    """The shortest CPU time of this process, seconds, of ``repeat`` calls (one core: one thread)."""
+    best = float("inf")
+    for _ in range(repeat):
+        started = time.process_time()
+        fn()
+        best = min(best, time.process_time() - started)
+    return best
+
+
+def both(fn, repeat: int = 3) -> tuple:
+    return best_of(fn, repeat), cpu_best_of(fn, repeat)
 
 
 def main():
@@ -60,36 +79,43 @@ def main():
     reference = smooth_reference(plan.positions, plan.times, plan.flight_s)
     with threadpool_limits(1):
         fly_tracked(schedule, "default", 0, reference=reference)  # compile, warm the caches
-        ch1 = best_of(lambda: track_path(plan.positions, plan.times, 0), 3)
-        print("\none flight of 500 UAVs x 200 s                           seconds   ratio")
-        print(f"  chapter 1's model, polyline (baseline)               {ch1:8.3f}   1.00")
+        ch1, ch1_cpu = both(lambda: track_path(plan.positions, plan.times, 0))
+        print("\none flight of 500 UAVs x 200 s                 wall s   ratio    CPU s   ratio")
+        print(f"  chapter 1's model, polyline (baseline)     {ch1:8.3f}    1.00 {ch1_cpu:8.3f}    1.00")
         for env in ("calm", "default", "gusty"):
-            fly = best_of(lambda: fly_tracked(schedule, env, 0, reference=reference), 3)
-            print(f"  tracking autopilot, {env:<8}                         {fly:8.3f}   "
-                  f"{fly / ch1:.2f}")
+            fly, fly_cpu = both(lambda: fly_tracked(schedule, env, 0, reference=reference))
+            print(f"  tracking autopilot, {env:<8}               {fly:8.3f}    {fly / ch1:.2f} "
+                  f"{fly_cpu:8.3f}    {fly_cpu / ch1_cpu:.2f}")
         flight = fly_tracked(schedule, "default", 0, reference=reference)
         every = int(round(1.0 / flight.time_step))
-        one_hz = best_of(lambda: one_hertz_check(flight, every), 3)
-        fifty = best_of(lambda: check_tracked(flight, 0.5), 3)
+        samples = one_hertz_samples(flight, every)
+        one_hz, one_cpu = both(lambda: one_hertz_check(samples))
+        fifty, fifty_cpu = both(lambda: check_tracked(flight, 0.5))
         check = check_tracked(flight, 0.5)
-        print("\nits separation check                                   seconds   ratio")
-        print(f"  at the 1 Hz samples, continuous time (baseline)      {one_hz:8.3f}   1.00")
-        print(f"  every 50 Hz step, continuous time, true state        {fifty:8.3f}   "
-              f"{fifty / one_hz:.2f}   target well below 50: {verdict(fifty / one_hz < 10)}")
+        print("\nits separation check                         wall s   ratio    CPU s   ratio")
+        print(f"  at the 1 Hz samples, continuous (baseline) {one_hz:8.3f}    1.00 {one_cpu:8.3f}    1.00")
+        print(f"  every 50 Hz step, continuous, true state   {fifty:8.3f}    {fifty / one_hz:.2f} "
+              f"{fifty_cpu:8.3f}    {fifty_cpu / one_cpu:.2f}   target well below 50: "
+              f"{verdict(fifty_cpu / one_cpu < 10)}")
         print(f"    closest {check.closest_m:.4f} m, {check.n_pairs_below_2r} pairs below 2R, "
               f"{check.n_candidates} (pair, slab) candidates")
-        total = best_of(lambda: check_tracked(fly_tracked(schedule, "default", 0,
-                                                          reference=reference), 0.5), 3)
-        print(f"\none flight and its 50 Hz check, default air: {total:.3f} s "
-              f"({total / ch1:.2f} x chapter 1's flight alone)   target <= 1 s: "
-              f"{verdict(total <= 1.0)}")
-        print(f"  1,000 draws on 2 cores: {1000 * total / 2 / 60:.1f} min   target < 10 min: "
-              f"{verdict(1000 * total / 2 < 600)}")
+        total, total_cpu = both(lambda: check_tracked(fly_tracked(schedule, "default", 0,
+                                                                  reference=reference), 0.5))
+        # the target: 1 s where chapter 1's flight alone takes 0.9 s (issue 26), as a ratio
+        target = 1.0 / 0.9
+        print(f"\none flight and its 50 Hz check, default air: {total:.3f} s wall, "
+              f"{total_cpu:.3f} s CPU: {total_cpu / ch1_cpu:.2f} x chapter 1's flight alone "
+              f"(CPU)   target <= {target:.2f} x (1 s at 0.9 s): "
+              f"{verdict(total_cpu / ch1_cpu <= target)}")
+        per_draw = 0.9 * total_cpu / ch1_cpu  # seconds, on a machine where chapter 1 takes 0.9 s
+        print(f"  1,000 draws on 2 cores at that ratio: {1000 * per_draw / 2 / 60:.1f} min   "
+              f"target < 10 min: {verdict(1000 * per_draw / 2 < 600)}; on this machine now: "
+              f"{1000 * total / 2 / 60:.1f} min")
         started = time.perf_counter()
-        result = fly_plan(plan, "default", draws, 0)
+        result = fly_plan(plan, "default", draws, 0, workers=2)
         took = time.perf_counter() - started
-        print(f"\nfly_plan, {draws} draws: {took:.2f} s ({took / draws:.3f} s per draw, the "
-              f"smooth reference included); {result.summary['statement']}")
+        print(f"\nfly_plan, {draws} draws on 2 workers: {took:.2f} s wall ({took / draws:.3f} s "
+              f"per draw); {result.summary['statement']}")
 
 
 if __name__ == "__main__":
