@@ -84,9 +84,9 @@ class Acceptance(SummaryDisplay):
     Attributes
     ----------
     draws : pandas.DataFrame
-        One row per draw, :data:`DRAW_COLUMNS`.
+        One row per draw, the columns of ``uavstudy.takeoff.acceptance.DRAW_COLUMNS``.
     summary : dict
-        :func:`acceptance_summary`.
+        ``uavstudy.takeoff.acceptance.acceptance_summary``.
     kept : dict
         Draw -> ``(TrackedFlight, FlightCheck)`` of the draws asked to be kept.
     """
@@ -217,7 +217,8 @@ def fly_plan(schedule, envelope="default", draws: int = 10, flight_seed: int = 0
     collision_radius : float, optional
         ``R`` (default: the schedule's ``collision_radius_m``, else 0.5).
     keep : sequence of int
-        Draws whose flight and check are kept in memory (for :func:`write_draw`).
+        Draws whose flight and check are kept in memory (for
+        ``uavstudy.takeoff.acceptance.write_draw``).
     workers : int
         Processes that share the draws (each draw depends on its seed only, so
         the result is the same for any number).

@@ -113,7 +113,7 @@ class Envelope:
         ``calm``, ``default``, ``gusty``, or ``custom`` for changed values.
     gust_sd_m_s, gust_time_constant_s, gust_correlation, wind_speed_m_s, wind_from_deg,
     nav_noise_m, nav_bias_m, nav_bias_time_constant_s, fix_rate_hz, launch_jitter_s : float
-        See :data:`ENVELOPE_FIELDS` and :func:`envelope`.
+        See ``ENVELOPE_FIELDS`` (this module) and :func:`envelope`.
     """
 
     name: str
@@ -158,7 +158,7 @@ def envelope(name: str | Envelope = "default", **overrides: float) -> Envelope:
     name : {'calm', 'default', 'gusty'} or Envelope
         The envelope to start from (an :class:`Envelope` is taken as it is).
     **overrides
-        Any field of :data:`ENVELOPE_FIELDS`; the others keep the named
+        Any field of ``ENVELOPE_FIELDS`` (this module); the others keep the named
         envelope's values. The defaults (the ``default`` envelope):
 
         ``gust_sd_m_s`` (m/s, [0, 20])

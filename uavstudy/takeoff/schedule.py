@@ -207,7 +207,7 @@ class TakeoffSchedule(SummaryDisplay):
         flown : numpy.ndarray or callable, optional
             Positions as flown, the shape of :attr:`positions`, written to
             ``flown.npz`` on the same flight clock; or a writer ``flown(path)``
-            of that file (a kept draw, :func:`.acceptance.write_draw`).
+            of that file (a kept draw, ``uavstudy.takeoff.acceptance.write_draw``).
 
         Returns
         -------

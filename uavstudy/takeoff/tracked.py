@@ -162,12 +162,12 @@ def fly_tracked(schedule, envelope="default", flight_seed: int = 0, *, reference
     ----------
     schedule : TakeoffSchedule or tuple
         ``(launch_s, positions, times, flight_s)`` or anything with those
-        attributes (:func:`.flown.schedule_arrays`); ``times`` may be any
+        attributes (``uavstudy.takeoff.flown.schedule_arrays``); ``times`` may be any
         strictly increasing flight clock from 0.
     envelope : str or Envelope
         The air (:func:`.envelopes.envelope`).
     flight_seed : int
-        The draw's seed (:func:`.air.air_streams`), >= 0.
+        The draw's seed (``uavstudy.takeoff.air.air_streams``), >= 0.
     reference : SmoothReference, optional
         The paths' smooth reference (:func:`.autopilot.smooth_reference`),
         computed once per plan and passed again for every draw.
