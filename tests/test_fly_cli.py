@@ -70,7 +70,7 @@ def test_a_safe_plan_exits_0_with_its_risk_and_envelope(apart, tmp_path, capsys)
     assert s["risk"]["interval_95"][0] == 0.0
     assert "'gusty' envelope" in s["statement"] and "risk below" in s["statement"]
     q = s["min_separation_quantiles_m"]
-    assert 2.0 < q["p0.1"] <= q["p1"] <= q["p50"]
+    assert 2.0 < q["p0_1"] <= q["p1"] <= q["p50"]
     assert s["plan"]["planner"] == "test" and "true state" in s["checked"]
 
 
@@ -148,3 +148,16 @@ def test_the_help_tabulates_the_library_envelopes(capsys):
     from uavstudy.takeoff.envelopes import ENVELOPE_FIELDS
 
     assert set(fly_cli.OVERRIDES.values()) <= set(ENVELOPE_FIELDS)
+
+
+def test_the_json_record_is_the_one_the_book_describes(apart, tmp_path, capsys):
+    from test_json_records import documented, leaves_of
+
+    code, text, _ = run_cli(capsys, "fly", "--plan", apart, "--draws", "1", "--out-dir",
+                            tmp_path / "o", "--json")
+    record = json.loads(text)
+    assert code == 0 and list(record)[0] == "schema_version"
+    emitted = {k for k in leaves_of(record) if not k.startswith("plan.settings.")}
+    emitted = (emitted | {"plan.settings"}) - {"schema_version"}
+    assert emitted == documented()["fly"]
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["n_draws"] == 1

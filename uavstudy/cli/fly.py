@@ -169,7 +169,7 @@ def _print_text(s: dict) -> None:
     lo, hi = risk["interval_95"]
     print(f"  risk          {risk['estimate']:.4f} per mission; one-sided 95 % bound "
           f"{risk['upper_95_one_sided']:.4f}; two-sided 95 % [{lo:.4f}, {hi:.4f}]")
-    print(f"  closest       p0.1 {q['p0.1']:.4f} m, p1 {q['p1']:.4f} m, p50 {q['p50']:.4f} m "
+    print(f"  closest       p0.1 {q['p0_1']:.4f} m, p1 {q['p1']:.4f} m, p50 {q['p50']:.4f} m "
           f"over the draws")
     e = s["max_tracking_error_m"]
     print(f"  tracking      largest error per draw: median {e['median']:.3f} m "

@@ -147,7 +147,7 @@ def acceptance_summary(draws, envelope, *, collision_radius: float, ground: str,
     dict
         ``envelope`` (every parameter), ``n_draws``, ``n_failed``, ``risk``
         (:func:`.risk.mission_risk`), ``statement`` (:func:`safety_statement`),
-        ``min_separation_quantiles_m`` (``p0.1``, ``p1``, ``p50``: numpy's
+        ``min_separation_quantiles_m`` (``p0_1``, ``p1``, ``p50``, the 0.1, 1 and 50 %: numpy's
         linear quantiles of the draws' closest approaches), the tracking
         error and the take-off and mission as flown (median, low, high),
         and what was checked.
@@ -169,7 +169,7 @@ def acceptance_summary(draws, envelope, *, collision_radius: float, ground: str,
             "n_draws": n, "n_failed": failed, "risk": mission_risk(failed, n),
             "statement": safety_statement(failed, n, envelope.name),
             "min_separation_m": float(sep.min()),
-            "min_separation_quantiles_m": {"p0.1": float(q[0]), "p1": float(q[1]),
+            "min_separation_quantiles_m": {"p0_1": float(q[0]), "p1": float(q[1]),
                                            "p50": float(q[2])},
             "pairs_below_2r_total": int(draws["pairs_below_2r"].sum()),
             "max_tracking_error_m": spread("max_tracking_error_m"),
