@@ -27,6 +27,12 @@ OVERRIDES = {"gust_sd": "gust_sd_m_s", "gust_correlation": "gust_correlation",
 EXIT_FAILED = 3
 
 
+def _wrap(text: str) -> str:
+    import textwrap
+
+    return textwrap.fill(text, 79)
+
+
 def _envelope_help() -> str:
     head = ("envelope   gust m/s  tau s   rho  wind m/s  from deg  nav noise m  nav bias m  "
             "bias tau s  fixes Hz  jitter s")
@@ -41,7 +47,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "fly", help="the flown acceptance test: fly a plan over many draws of the air "
                     "(beyond the paper)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Fly a plan (any planner's launch.json and paths.npz, as uavstudy takeoff "
+        description=_wrap("Fly a plan (any planner's launch.json and paths.npz, as uavstudy takeoff "
                     "writes them) with the tracking autopilot over N independent draws of an "
                     "envelope's air (draw d has flight seed S + d), and check every draw on the "
                     "true state at every 50 Hz step, in continuous time between steps, at 2R. "
@@ -51,12 +57,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "Clopper-Pearson bounds, separation quantiles) and, with --keep K, "
                     "OUT/draw_K.npz (every UAV's true position at every step: 100-230 MB). "
                     "Exit status: 0 when no draw fails, 3 when some draw fails, 2 on bad "
-                    "input (nothing is written).",
+                    "input (nothing is written)."),
         epilog="The named envelopes (--envelope; the flags below change one value):\n\n"
                + _envelope_help()
-               + "\n\nrho: share of the gust variance all UAVs feel alike (a shared gust plus "
-                 "one per UAV).\nThe autopilot flies on the navigation fixes (bias + noise), "
-                 "held between fixes; the gusts are drawn on the fixes' grid.")
+               + "\n\n" + _wrap("rho: share of the gust variance all UAVs feel alike (a "
+                                  "shared gust plus one per UAV). The autopilot flies on the "
+                                  "navigation fixes (bias + noise), held between fixes; the "
+                                  "gusts are drawn on the fixes' grid."))
     p.add_argument("--plan", required=True, metavar="DIR",
                    help="a plan's folder: launch.json and paths.npz (uavstudy takeoff --out-dir)")
     p.add_argument("--draws", type=int_arg, default=10, metavar="N",
