@@ -18,8 +18,8 @@ then chapter 1's thrust-vector command. ``p_r, v_r, a_r``: the smooth
 reference; ``\hat p``: the measured position (the true one plus the
 envelope's navigation error, :mod:`.envelopes`), on which the autopilot
 flies; its velocity is the true one (a navigation filter's velocity, from the
-accelerometers, is far better than its position). The gains and limits (:func:`autopilot_parameters`): chapter 1's
-PX4-like ``k_p`` = 1 /s and ``k_v`` = 2 /s, an integral gain of 0.4 /s^2
+accelerometers, is far better than its position). The gains and limits
+(:func:`autopilot_parameters`): chapter 1's PX4-like ``k_p`` = 1 /s and ``k_v`` = 2 /s, an integral gain of 0.4 /s^2
 (PX4's ``MPC_XY_VEL_I_ACC``) whose contribution is limited to 2 m/s^2 on
 each axis and frozen on the ground, and chapter 1's limits: 5 m/s
 horizontal and 2 m/s vertical commanded speed, 30 degree tilt, a

@@ -130,7 +130,7 @@ class Envelope:
 
     @property
     def mean_wind(self) -> tuple:
-        """The mean wind's velocity ``(east, north, up)``, m/s (it blows *from* ``wind_from_deg``)."""
+        """The mean wind's velocity ``(east, north, up)``, m/s; it blows from ``wind_from_deg``."""
         a = math.radians(self.wind_from_deg)
         return (-self.wind_speed_m_s * math.sin(a), -self.wind_speed_m_s * math.cos(a), 0.0)
 

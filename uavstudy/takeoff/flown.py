@@ -1,5 +1,11 @@
 """Any take-off schedule as flown: chapter 1's closed loop behind every plan (beyond the paper).
 
+Chapter 6's record was flown this way. Every take-off is now flown by the
+tracking autopilot instead (:mod:`.tracked`, :mod:`.acceptance`: a smooth
+reference with acceleration feed-forward, the navigation error in the loop,
+the check on the true state at every 50 Hz step); this module stays for that
+record until chapter 6 is rebuilt on the acceptance test.
+
 Every safety statement of a planner is about its planned paths. A schedule
 (launch times, paths on the shared flight clock, flight durations: the
 take-off format) is flown here through chapter 1's closed-loop multirotor,
