@@ -128,3 +128,15 @@ def test_the_closest_approach_beyond_the_reach_is_found():
     check = check_tracked(fly_tracked(([0.0, 1.0], p, np.arange(11.0), [10.0, 10.0]), "calm"))
     assert check.closest_m == pytest.approx(9.0, abs=1e-9) and check.reach_m > 9.0
     assert check.n_pairs_below_2r == 0 and check.depths_m.size == 0
+
+
+def test_run_takeoff_flies_one_draw_with_its_own_seed():
+    from uavstudy.takeoff import run_takeoff
+
+    swarm = generate_swarm(8, seed=2, start_range=(10, 13), destination_range=(30, 33))
+    run = run_takeoff(swarm, "dsatur", fly=True, envelope="calm", flight_seed=5)
+    flown = run.summary()["flown_one_draw"]
+    assert flown["envelope"] == "calm" and flown["flight_seed"] == 5
+    again = check_tracked(fly_tracked(run.schedule, "calm", 5), 0.5)
+    assert flown["pairs_below_2r"] == again.n_pairs_below_2r
+    assert flown["min_separation_m"] == pytest.approx(again.closest_m, abs=1e-12)
