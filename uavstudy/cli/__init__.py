@@ -18,6 +18,7 @@ COMMAND_GROUPS = (
     "uavstudy.cli.book",
     "uavstudy.cli.icdab",
     "uavstudy.cli.prediction",
+    "uavstudy.cli.nonlinear",   # chapter 10: a prediction task that is not linear
     "uavstudy.cli.sweep",
     "uavstudy.cli.takeoff",
 )

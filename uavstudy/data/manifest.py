@@ -2,7 +2,10 @@
 
 The manifest records, for each file, the generator, seed and size that made it
 and the file's SHA-256, so that anyone can regenerate it and check that the
-arrays and metadata come out identical.
+arrays and metadata come out identical. Chapter 1's trajectory sets are its
+entries without a ``kind``; a data set of another kind (beyond the paper:
+chapter 10's ``nonlinear_task``) names it, is written beside them by
+:func:`write_manifest_entry`, and is kept when chapter 1 rewrites its own.
 """
 from __future__ import annotations
 
@@ -15,13 +18,30 @@ from .._io import sha256, write_text_atomic
 from .swarm import generate_swarm
 from .trajectory_set import TrajectorySet, load_trajectories
 
-__all__ = ["MANIFEST_NAME", "write_datasets", "read_manifest", "regenerate"]
+__all__ = ["MANIFEST_NAME", "TRAJECTORIES", "write_datasets", "write_manifest_entry",
+           "read_manifest", "regenerate"]
 
 MANIFEST_NAME = "MANIFEST.json"
+#: The kind of chapter 1's entries (trajectory sets), which carry no ``kind`` key.
+TRAJECTORIES = "trajectories"
+
+
+def _kind(entry: dict) -> str:
+    return entry.get("kind", TRAJECTORIES)
+
+
+def _others(folder: Path) -> list:
+    """The entries of other kinds already in ``folder``'s manifest (none if it has none)."""
+    if not (folder / MANIFEST_NAME).is_file():
+        return []
+    return [e for e in read_manifest(folder, kind="all") if _kind(e) != TRAJECTORIES]
 
 
 def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
     """Save each ``name -> TrajectorySet`` as ``folder/name.npz`` and write the manifest.
+
+    Entries of other kinds in the folder's manifest (:func:`write_manifest_entry`)
+    are kept after these.
 
     Returns
     -------
@@ -30,6 +50,7 @@ def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
         ``parameters`` (the generator's keyword arguments) and ``sha256``.
     """
     folder = writable_dir(folder, "data folder")
+    others = _others(folder)
     entries = []
     for name, swarm in swarms.items():
         if not isinstance(swarm, TrajectorySet):
@@ -44,6 +65,30 @@ def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
             "parameters": _generator_kwargs(meta),
             "sha256": sha256(path),
         })
+    kept = [e for e in others if e["file"] not in {x["file"] for x in entries}]
+    write_text_atomic(folder / MANIFEST_NAME, json.dumps(entries + kept, indent=2) + "\n")
+    return entries
+
+
+def write_manifest_entry(folder: str | os.PathLike, entry: dict) -> list[dict]:
+    """Add or replace (by ``file``) one entry of a kind other than chapter 1's.
+
+    Beyond the paper. The entry must name its ``kind``; chapter 1's entries
+    and their order are left as they are, and this one follows them.
+
+    Returns
+    -------
+    list of dict
+        Every entry of the manifest written.
+    """
+    folder = writable_dir(folder, "data folder")
+    if not isinstance(entry, dict) or not entry.get("file") or _kind(entry) == TRAJECTORIES:
+        raise InputError("a manifest entry of another kind needs a 'file' and a 'kind' other "
+                         f"than {TRAJECTORIES!r}")
+    current = read_manifest(folder, kind="all") if (folder / MANIFEST_NAME).is_file() else []
+    kept = [e for e in current if e["file"] != entry["file"]]
+    entries = ([e for e in kept if _kind(e) == TRAJECTORIES] + [e for e in kept
+               if _kind(e) != TRAJECTORIES] + [entry])
     write_text_atomic(folder / MANIFEST_NAME, json.dumps(entries, indent=2) + "\n")
     return entries
 
@@ -55,16 +100,19 @@ def _generator_kwargs(meta: dict) -> dict:
     return kwargs
 
 
-def read_manifest(folder: str | os.PathLike) -> list[dict]:
-    """Read ``folder/MANIFEST.json``."""
+def read_manifest(folder: str | os.PathLike, kind: str = TRAJECTORIES) -> list[dict]:
+    """Read ``folder/MANIFEST.json``: the entries of one kind (default chapter 1's), or ``"all"``."""
     path = Path(folder) / MANIFEST_NAME
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
+        entries = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError(f"no manifest at {str(path)!r}") from None
     except json.JSONDecodeError as exc:
         raise InputError(f"corrupt manifest {str(path)!r}: {exc.msg} "
                          f"at line {exc.lineno}") from None
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise InputError(f"corrupt manifest {str(path)!r}: not a list of entries")
+    return entries if kind == "all" else [e for e in entries if _kind(e) == kind]
 
 
 def regenerate(entry: dict) -> TrajectorySet:

@@ -19,7 +19,9 @@ what a chapter computes over seeds, laid out as cells of the grid runner
   ``takeoff_planner``, ``swarm_scaling`` and ``train``, registered with the runner when this
   package is imported;
 * :mod:`~uavstudy.studies.scale_cells`: chapter 7's ``swarm_scaling`` task, one
-  swarm of 250 to 10,000 UAVs under a range rule.
+  swarm of 250 to 10,000 UAVs under a range rule;
+* :mod:`~uavstudy.studies.nonlinear_cells`: chapter 10's ``nonlinear`` and
+  ``nonlinear_survey`` tasks, a prediction task that is not linear (beyond the paper).
 """
 from ..sweep import add_tasks as _add_tasks
 from .ablations import hyperparameter_sweeps
@@ -52,6 +54,10 @@ from .takeoff_cells import check_takeoff_params
 from .takeoff_cells import strategy_key
 from .takeoff_cells import takeoff_cell
 from .takeoff_cells import takeoff_table
+from .nonlinear_cells import choose_duration
+from .nonlinear_cells import nonlinear_comparison
+from .nonlinear_cells import nonlinear_tasks
+from .nonlinear_cells import nonlinearity_survey
 from .tasks import icdab_record
 from .tasks import study_tasks
 from .tasks import train_record
@@ -73,11 +79,15 @@ __all__ = [
     "chapter4_rows",
     "check_seed_params",
     "check_takeoff_params",
+    "choose_duration",
     "compare_activations",
     "distribution",
     "hyperparameter_sweeps",
     "icdab_record",
     "key",
+    "nonlinear_comparison",
+    "nonlinear_tasks",
+    "nonlinearity_survey",
     "prediction_cell",
     "run_grids",
     "scale_cell",
@@ -93,4 +103,5 @@ __all__ = [
 ]
 
 # the hook: the study's tasks join the runner's registry (the runner imports nothing up here)
-_add_tasks(study_tasks() + scale_tasks())  # scale_tasks: chapter 7's swarm_scaling
+_add_tasks(study_tasks() + scale_tasks()  # scale_tasks: chapter 7's swarm_scaling
+           + nonlinear_tasks())           # chapter 10's nonlinear and nonlinear_survey
