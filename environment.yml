@@ -29,6 +29,8 @@ dependencies:
   - grimp>=3.5,<4
   - pytest>=8,<10
   - nbval>=0.11,<0.12
+  # chapter 10's baselines (ridge, kernel ridge, a Gaussian process, an MLP with Adam) and
+  # the tests of FitnetRegressor
   - scikit-learn>=1.6,<2
   - pyyaml>=6,<7
   # the layers contract of pyproject.toml, checked by tests/test_architecture.py
