@@ -79,9 +79,10 @@ SURVEY_DEFAULTS = {
 #: Columns of the comparison's record, in order (``data/results/nonlinear_prediction.csv``).
 RECORD_COLUMNS = ("model", "activation", "seed", "test_mse_m2", "train_seconds", "experiment",
                   "inputs", "val_mse_m2", "train_mse_m2", "n_epochs", "best_epoch",
-                  "stop_reason", "settings", "duration_s")
+                  "stop_reason", "settings", "duration_s", "n_uavs")
 #: Columns of the survey's record, in order.
-SURVEY_COLUMNS = ("duration_s", "data_seed", "noise_floor_m2", "saturated_share",
+SURVEY_COLUMNS = ("duration_s", "data_seed", "n_uavs", "n_repeats", "split_seeds",
+                  "noise_floor_m2", "saturated_share",
                   "linear_val_mse_m2", "linear_ratio_median", "linear_ratio_low",
                   "linear_ratio_high", "axis_ratio_median", "axis_ratio_low",
                   "axis_ratio_high", "n_split_seeds")
@@ -311,7 +312,8 @@ def nonlinear_comparison(*, data: Any = None, duration_s: float | None = None,
     if data is not None:  # the duration the file was flown at
         from ..prediction.nonlinear_task import load_nonlinear_task
 
-        table = table.assign(duration_s=load_nonlinear_task(data).duration_s)
+        held = load_nonlinear_task(data)
+        table = table.assign(duration_s=held.duration_s, n_uavs=held.n_uavs)
     return _record(table, rows, seeds)
 
 

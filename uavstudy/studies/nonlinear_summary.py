@@ -20,7 +20,7 @@ import numpy as np
 from .._checks import InputError
 from .._stats import observed_range
 
-__all__ = ["REFERENCE", "comparison_summary", "paired", "wilcoxon_p"]
+__all__ = ["REFERENCE", "comparison_summary", "paired", "wilcoxon_p", "write_json"]
 
 #: The row every other is paired with: the paper's network with tanh, on the five inputs.
 REFERENCE = ("network", "tanh")
@@ -106,3 +106,21 @@ def comparison_summary(record: Any, noise_floor_m2: float,
                      "seconds_median": float(sub["train_seconds"].median()),
                      **{k: v for k, v in pair.items() if k != "n"}})
     return pd.DataFrame(rows)
+
+
+def write_json(path: Any, record: dict) -> Any:
+    """Write ``record`` as JSON, atomically, as chapters 5-7 write their findings.
+
+    Indented by one space, with a final newline; a NaN or infinity is refused
+    (``allow_nan=False``). Returns the file written (elsewhere than ``path`` only
+    under a read-only record).
+    """
+    import json
+
+    from .._io import write_text_atomic
+
+    try:
+        text = json.dumps(record, indent=1, sort_keys=False, allow_nan=False) + "\n"
+    except ValueError as exc:
+        raise InputError(f"the record holds a value JSON cannot carry: {exc}") from None
+    return write_text_atomic(path, text)
