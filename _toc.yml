@@ -18,6 +18,8 @@ parts:
     chapters:
       - file: notebooks/02_activation_comparison
       - file: notebooks/03_adaptoswelligauss_ablations
+      # beyond the paper (issue 27): the networks on a task that is not linear
+      - file: notebooks/10_nonlinear_prediction
   - caption: Collision handling
     chapters:
       - file: notebooks/04_icdab_safe_radius
