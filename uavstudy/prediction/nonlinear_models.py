@@ -68,10 +68,10 @@ MODELS = ("network", *BASELINES)
 TUNING = {
     "poly2": {"alpha": [10.0 ** k for k in range(-10, 3)]},
     "poly3": {"alpha": [10.0 ** k for k in range(-10, 3)]},
-    "kernel_ridge": {"gamma": [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0],
-                     "alpha": [10.0 ** k for k in range(-9, 1)]},
+    "kernel_ridge": {"gamma": [0.0003, 0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0],
+                     "alpha": [10.0 ** k for k in range(-11, 1)]},
     "mlp_adam": {"hidden_layer_sizes": [(15,), (64,)], "activation": ["tanh", "relu"],
-                 "learning_rate_init": [1e-3, 3e-3, 1e-2]},
+                 "learning_rate_init": [3e-4, 1e-3, 3e-3, 1e-2]},
 }
 #: What the MLP keeps fixed: Adam, minibatches of 32, at most 1000 epochs, a stop when the
 #: training loss has not fallen by 1e-7 in 30 epochs, a small L2 penalty.

@@ -8,7 +8,7 @@ cluster:
     One model on the task of ``uavstudy.prediction.nonlinear_task`` for one
     training seed (its division and initial weights): the paper's network
     with one activation, or a baseline of ``uavstudy.prediction.nonlinear_models``.
-    Keys: :data:`NONLINEAR_DEFAULTS`. The task comes from a file (``data``,
+    Keys: ``NONLINEAR_DEFAULTS``. The task comes from a file (``data``,
     checked by its SHA-256) or is flown in the worker (``duration_s``,
     ``n_uavs``, ``data_seed``, ``flight``) without its repeats, which a cell
     does not need; both give the same arrays.
@@ -16,10 +16,10 @@ cluster:
     The non-linearity of the task at one duration: the noise floor and the
     linear least-squares map's validation MSE over the training seeds, with
     the five free inputs and with the x axis's own three. The seed is the
-    data seed. Keys: :data:`SURVEY_DEFAULTS`.
+    data seed. Keys: ``SURVEY_DEFAULTS``.
 
 :func:`nonlinear_comparison` and :func:`nonlinearity_survey` lay out their
-grids and return tidy tables (:data:`RECORD_COLUMNS`, :data:`SURVEY_COLUMNS`);
+grids and return tidy tables (``RECORD_COLUMNS``, ``SURVEY_COLUMNS``);
 :func:`choose_duration` applies the chapter's rule for ``T``.
 """
 from __future__ import annotations
@@ -259,7 +259,7 @@ def nonlinear_comparison(*, data: Any = None, duration_s: float | None = None,
     ----------
     data : path, optional
         A task file (``nonlinear_task.npz``); else the task is flown from
-        ``duration_s`` and the other ``keys`` (:data:`NONLINEAR_DEFAULTS`).
+        ``duration_s`` and the other ``keys`` (``NONLINEAR_DEFAULTS``).
     duration_s : float, optional
     seeds : range, list or text
         Training seeds (a new division and new initial weights each).
@@ -268,7 +268,7 @@ def nonlinear_comparison(*, data: Any = None, duration_s: float | None = None,
     activations : list of str, optional
         The network's activations; default the paper's eight.
     ablation : list of str
-        Chapter 3's variants rerun on the task (:data:`ABLATION_ACTIVATIONS`).
+        Chapter 3's variants rerun on the task (``ABLATION_ACTIVATIONS``).
     per_axis : bool
         Add the tanh network and the linear map on the x axis's own three
         inputs (models ``network_axis`` and ``linear_axis``).
@@ -280,7 +280,7 @@ def nonlinear_comparison(*, data: Any = None, duration_s: float | None = None,
     Returns
     -------
     pandas.DataFrame
-        :data:`RECORD_COLUMNS`, one row per (model, activation, seed), in the
+        ``RECORD_COLUMNS``, one row per (model, activation, seed), in the
         order: the networks, the ablation, the baselines, the per-axis pair.
     """
     from ..prediction.activations import PAPER_ACTIVATIONS
@@ -396,7 +396,7 @@ def nonlinearity_survey(durations: Sequence[float], *, data_seed: int = 0,
     Returns
     -------
     pandas.DataFrame
-        :data:`SURVEY_COLUMNS`, in the order of ``durations``.
+        ``SURVEY_COLUMNS``, in the order of ``durations``.
     """
     from ..sweep import run_grid
 
