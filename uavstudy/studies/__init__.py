@@ -25,6 +25,8 @@ what a chapter computes over seeds, laid out as cells of the grid runner
 * :mod:`~uavstudy.studies.acceptance_cells`: the ``flown_acceptance`` task, one plan
   flown over many draws of an envelope's air (:func:`acceptance_cell`), its tidy
   record (:func:`acceptance_rows`) and the passing margins (:func:`passing_margins`).
+* :mod:`~uavstudy.studies.nonlinear_cells`: chapter 10's ``nonlinear`` and
+  ``nonlinear_survey`` tasks, a prediction task that is not linear (beyond the paper).
 """
 from ..sweep import add_tasks as _add_tasks
 from .ablations import hyperparameter_sweeps
@@ -67,6 +69,10 @@ from .takeoff_cells import check_takeoff_params
 from .takeoff_cells import strategy_key
 from .takeoff_cells import takeoff_cell
 from .takeoff_cells import takeoff_table
+from .nonlinear_cells import choose_duration
+from .nonlinear_cells import nonlinear_comparison
+from .nonlinear_cells import nonlinear_tasks
+from .nonlinear_cells import nonlinearity_survey
 from .tasks import icdab_record
 from .tasks import study_tasks
 from .tasks import train_record
@@ -93,12 +99,16 @@ __all__ = [
     "chapter4_rows",
     "check_seed_params",
     "check_takeoff_params",
+    "choose_duration",
     "compare_activations",
     "distribution",
     "grid_spec",
     "hyperparameter_sweeps",
     "icdab_record",
     "key",
+    "nonlinear_comparison",
+    "nonlinear_tasks",
+    "nonlinearity_survey",
     "passing_margins",
     "record_fits",
     "prediction_cell",
@@ -118,5 +128,6 @@ __all__ = [
 ]
 
 # the hook: the study's tasks join the runner's registry (the runner imports nothing up here)
-# scale_tasks: chapter 7's swarm_scaling; acceptance_task: the flown acceptance test
-_add_tasks(study_tasks() + scale_tasks() + (acceptance_task(),))
+# scale_tasks: chapter 7's swarm_scaling; acceptance_task: the flown acceptance test;
+# nonlinear_tasks: chapter 10's nonlinear and nonlinear_survey
+_add_tasks(study_tasks() + scale_tasks() + (acceptance_task(),) + nonlinear_tasks())
