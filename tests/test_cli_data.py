@@ -22,7 +22,8 @@ def test_generate_json_and_file(tmp_path, capsys):
     assert code == 0 and err == ""
     record = json.loads(stdout)
     assert record == {"schema_version": 1, "n_uavs": 6, "n_samples": 201, "generator": "minjerk",
-                      "seed": 5, "path": str(out), "format": "npz", "sha256": sha256(out)}
+                      "seed": 5, "path": str(out), "format": "npz", "sha256": sha256(out),
+                      "pads": None, "destinations": None}
     assert load_trajectories(out).equals(generate_swarm(6, seed=5))
 
 

@@ -38,6 +38,17 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "at any count, so density grows with it) or constant-density (the "
                         "horizontal ranges widened by sqrt(N / 500), the density of the "
                         "paper's 500 UAVs); default: paper")
+    p.add_argument("--pads", default=None, metavar="LAYOUT",
+                   help="take-off pads a practitioner lays out (beyond the paper): grid:SPACING "
+                        "(one pad per UAV on a square grid SPACING metres apart, centred on "
+                        "the start area) or a CSV file of pad x, y (metres, at least one pad "
+                        "per UAV); each destination gets a pad by the matching of smallest "
+                        "total distance (default: the paper's random pads)")
+    p.add_argument("--destinations", default=None, metavar="LAYOUT",
+                   help="landing pads laid out the same way (grid:SPACING centred on the "
+                        "destination area, or a CSV file of x, y): each drawn destination moves "
+                        "to one by the matching of smallest total distance (default: the "
+                        "paper's random destinations)")
     p.add_argument("--out", required=True, metavar="FILE",
                    help="output file; its folder must exist (suffix .npz, .csv or .mat)")
     add_force_flag(p, "--out")
@@ -90,6 +101,11 @@ def _generate(args: argparse.Namespace) -> int:
     if fmt not in FORMATS:
         raise InputError(f"cannot tell the format of --out {str(out)!r}; use a .npz, .csv or "
                          f".mat suffix or --format")
+    from .._checks import existing_file
+
+    for flag, value in (("--pads", args.pads), ("--destinations", args.destinations)):
+        if value is not None and not value.startswith("grid:"):
+            existing_file(value, f"{flag} file")
     writable_targets([out], "--out", args.force)
     require_memory(swarm_memory(n_uavs, generator=args.generator),
                    f"--n-uavs {n_uavs} ({args.generator})", "ask for fewer UAVs")
@@ -100,17 +116,20 @@ def _generate(args: argparse.Namespace) -> int:
                          f"--generator flight")
     try:
         swarm = generate_swarm(n_uavs, seed=seed, generator=args.generator, ranges=ranges,
-                               **flight)
+                               pads=args.pads, destinations=args.destinations, **flight)
     except InputError as exc:
         raise _flag_names(exc, _FLIGHT_FLAGS) from None
     swarm.save(out, format=fmt)
     record = {"n_uavs": swarm.n_uavs, "n_samples": swarm.n_samples, "generator": args.generator,
-              "seed": seed, "path": str(out), "format": fmt, "sha256": sha256(out)}
+              "seed": seed, "path": str(out), "format": fmt, "sha256": sha256(out),
+              "pads": swarm.metadata.get("pads"),
+              "destinations": swarm.metadata.get("destinations")}
     if args.json:
         emit_json(record)
     else:
+        pads = "" if args.pads is None else f", pads {swarm.metadata['pads']}"
         print(f"wrote {swarm.n_uavs} UAVs x {swarm.n_samples} samples ({args.generator}, "
-              f"seed {seed}, ranges {args.ranges}) to {out}\nsha256 {record['sha256']}")
+              f"seed {seed}, ranges {args.ranges}{pads}) to {out}\nsha256 {record['sha256']}")
     return 0
 
 

@@ -4,6 +4,9 @@ from .convert import Trajectories
 from .convert import as_positions
 from .convert import as_trajectories
 from .convert import has_waypoints
+from .layout import assign_pads
+from .layout import pad_grid
+from .layout import read_pads
 from .minjerk import minimum_jerk_basis
 from .minjerk import minimum_jerk_pp_coefs
 from .minjerk import minimum_jerk_trajectory
@@ -25,12 +28,15 @@ __all__ = [
     "Trajectories",
     "as_positions",
     "as_trajectories",
+    "assign_pads",
     "generate_swarm",
     "has_waypoints",
     "load_trajectories",
     "minimum_jerk_basis",
     "minimum_jerk_pp_coefs",
     "minimum_jerk_trajectory",
+    "pad_grid",
     "range_rule",
+    "read_pads",
     "sample_waypoints",
 ]

@@ -175,7 +175,7 @@ def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0
                    altitude_range: Sequence[float] = DEFAULT_ALTITUDE_RANGE,
                    time_points: Sequence[float] = DEFAULT_TIME_POINTS,
                    n_samples: int = DEFAULT_N_SAMPLES,
-                   ranges: str = "paper",
+                   ranges: str = "paper", pads: Any = None, destinations: Any = None,
                    **flight_parameters: Any) -> TrajectorySet:
     """Generate the study's swarm dataset.
 
@@ -210,6 +210,22 @@ def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0
         ``constant_density`` widens the horizontal ranges by sqrt(n / 500).
         The default leaves the metadata as it was; the other rule is
         recorded in it (``ranges``), beside the ranges it drew from.
+    pads : str, Path or array_like (k, 2), optional
+        Take-off pads a practitioner lays out (beyond the paper;
+        :mod:`uavstudy.data.layout`): ``"grid:SPACING"``, a CSV file of pad
+        ``x, y`` or the pads themselves, at least one per UAV. The
+        destinations and altitudes are drawn as without them (the same
+        seed gives the same ones), and each destination gets a pad by the
+        matching of smallest total distance; the start waypoints are the
+        pads and the intermediate ones the means of pad and destination.
+        Recorded in the metadata (``pads``, ``pad_assignment``). Default: the
+        paper's random pads.
+    destinations : str, Path or array_like (k, 2), optional
+        Landing pads laid out the same way (a grid is centred on the
+        destination area), at least one per UAV: each drawn destination
+        moves to one of them by the matching of smallest total distance, and
+        the take-off pads are matched to those. Recorded as
+        ``destinations``. Default: the paper's random destinations.
     **flight_parameters
         Knobs of the flight model (``flight`` only); see
         :data:`uavstudy.data.flight.FLIGHT_DEFAULTS`.
@@ -252,6 +268,26 @@ def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0
     waypoint_rng, flight_rng, seed = _streams(seed)
     waypoints = sample_waypoints(n_uavs, waypoint_rng, start_range, destination_range,
                                  altitude_range)
+    layout = landing = None
+    if destinations is not None:
+        from .layout import assign_pads, pad_layout
+
+        dest_xy, landing = pad_layout(destinations, n_uavs, destination_range)
+        try:
+            waypoints[:, 2, :2] = dest_xy[assign_pads(waypoints[:, 2, :2], dest_xy)]
+        except InputError as exc:
+            raise InputError(f"destinations ({landing}): {exc}") from None
+        waypoints[:, 1, :2] = 0.5 * (waypoints[:, 0, :2] + waypoints[:, 2, :2])
+    if pads is not None:
+        from .layout import assign_pads, pad_layout
+
+        pad_xy, layout = pad_layout(pads, n_uavs, start_range)
+        try:
+            chosen = pad_xy[assign_pads(waypoints[:, 2, :2], pad_xy)]
+        except InputError as exc:
+            raise InputError(f"pads ({layout}): {exc}") from None
+        waypoints[:, 0, :2] = chosen
+        waypoints[:, 1, :2] = 0.5 * (chosen + waypoints[:, 2, :2])
     reference, times = minimum_jerk_trajectory(waypoints, tp, n_samples)
     metadata = {
         "generator": generator,
@@ -266,6 +302,12 @@ def generate_swarm(n_uavs: int = 500, seed: int | np.random.Generator | None = 0
     }
     if rule != "paper":  # the default's metadata (and so its bytes) stay as they were
         metadata["ranges"] = rule
+    if landing is not None:
+        metadata["destinations"] = landing
+    if layout is not None:
+        metadata["pads"] = layout
+        metadata["pad_assignment"] = ("minimum total horizontal distance from pad to "
+                                      "destination (scipy.optimize.linear_sum_assignment)")
     if generator == "minjerk":
         positions = reference
     else:
