@@ -148,8 +148,8 @@ def takeoff(n: int, folder: str | None, record: str | None = None) -> None:
     print(f"    its verification in continuous time         {ver:8.1f}            "
           f"{ver / base_sum['verification_s']:6.1f}   target <= 60 s: {verdict(ver <= 60)}")
     print(f"    take-off {summary['takeoff_makespan_s']:.1f} s, lower bound "
-          f"{summary['lower_bound_s']:.1f} s, safe {summary['safe']}, closest "
-          f"{summary['closest_m']:.6f} m")
+          f"{summary['lower_bound_s']:.1f} s, safe as planned {summary['safe_as_planned']}, "
+          f"closest {summary['closest_planned_m']:.6f} m")
     (res, w, c) = timed(lambda: chunked_checker.check(folder))
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"  independent check of launch.json and paths.npz {w:8.1f} {c:8.1f}   "
@@ -161,10 +161,12 @@ def takeoff(n: int, folder: str | None, record: str | None = None) -> None:
 
         out = {"command": f"uavstudy takeoff --data <generate --n-uavs {summary['n_uavs']} "
                           f"--ranges constant-density --seed 0> --planner launch-offsets",
-               "summary": {k: summary[k] for k in (
+               "summary": {**{k: summary[k] for k in (
                    "n_uavs", "takeoff_makespan_s", "mission_makespan_s", "lower_bound_s",
-                   "closest_m", "n_pairs_below_threshold", "safe", "planning_s",
-                   "verification_s")},
+                   "n_pairs_below_threshold", "planning_s", "verification_s")},
+                   # the record's names (chapter 7 reads them): as planned, never as flown
+                   "closest_m": summary["closest_planned_m"],
+                   "safe": summary["safe_as_planned"]},
                "independent_check": {"method": "benchmarks/chunked_checker.py (numpy and "
                                                "json only), from launch.json and paths.npz",
                                      "closest_m": res["closest_m"],

@@ -15,7 +15,13 @@ profile at h = 0, 1.5 and 3 m) and prints the medians and ranges of the take-off
 bounds, the ratios, the closest approaches and the timings (``--out FILE`` also writes
 the rows as CSV).
 
-Run: ``python benchmarks/bench_takeoff.py [--scale [N ...] | --seeds [--out FILE]]``.
+``--climb [N ...]`` times the climb-first planner (the trackable profile on its 10 Hz
+clock, its forbidden shifts, the search, the check and its own bound) on the default
+swarm and on constant-density swarms of N UAVs (default: 500 and 2000), as ratios
+against the same baseline measured in the same run.
+
+Run: ``python benchmarks/bench_takeoff.py [--scale [N ...] | --seeds [--out FILE] |
+--climb [N ...]]``.
 """
 from __future__ import annotations
 
@@ -143,8 +149,6 @@ def seed_rows(seed: int) -> list:
                "mission_makespan_s": sched.mission_makespan_s,
                "lower_bound_s": bounds[key].value_s,
                "ratio_to_bound": sched.takeoff_makespan_s / bounds[key].value_s,
-               "unchanged_bound_s": bound.value_s,
-               "ratio_to_unchanged_bound": sched.takeoff_makespan_s / bound.value_s,
                "closest_m": check.closest_m, "safe": check.safe,
                "safe_within_tolerance": check.safe_within_tolerance,
                "planning_s": seconds + extra.get(key, 0.0), "verification_s": check.seconds,
@@ -169,7 +173,7 @@ def main_seeds(out=None) -> None:
     if out:
         table.to_csv(out, index=False, float_format="%.9g")
     cols = ["takeoff_makespan_s", "mission_makespan_s", "lower_bound_s", "ratio_to_bound",
-            "ratio_to_unchanged_bound", "closest_m", "planning_s", "verification_s",
+            "closest_m", "planning_s", "verification_s",
             "extra_length_m", "arrival_change_s", "kept_length_share"]
     print("seeds 0-9 of generate_swarm(500, seed): median [min, max] (timings on a shared "
           "machine)")
@@ -191,9 +195,43 @@ def main_seeds(out=None) -> None:
           f"{ratio.max():.3f}]")
 
 
+def main_climb(sizes) -> None:
+    """The climb-first planner at each size, against chapter 4's check of 500 UAVs."""
+    from uavstudy.takeoff import climb_first_paths, plan_climb_offsets
+
+    swarm500 = generate_swarm(500, seed=0)
+    _, base = dsatur_baseline(swarm500)
+    print("climb-first planning (trackable joins, 10 Hz clock)   seconds   ratio to baseline")
+    print(f"  chapter 4's check of the DSatur schedule, 500 UAVs {base:8.3f}   1.00 (baseline)")
+    for n in sizes:
+        swarm = swarm500 if n == 500 else generate_swarm(n, 0, ranges="constant_density")
+        climb, t_profile = timed(lambda: climb_first_paths(swarm))
+        own, t_shifts = timed(lambda: forbidden_shifts(climb.positions, climb.times,
+                                                       climb.flight_s, 1.0))
+        plan, t_plan = timed(lambda: plan_climb_offsets(swarm, climb=climb, shifts=own))
+        check, t_verify = timed(lambda: verify_takeoff(plan))
+        bound, t_bound = timed(lambda: lower_bound(own))
+        total = t_profile + t_shifts + t_plan
+        label = "the default swarm" if n == 500 else "constant density"
+        print(f"  {n} UAVs ({label}), {climb.times.size} samples")
+        for name, secs in (("profile", t_profile), ("forbidden shifts", t_shifts),
+                           ("greedy + squeaky wheel + ejection", t_plan),
+                           ("planning, total", total), ("verification", t_verify),
+                           ("its own lower bound", t_bound)):
+            print(f"    {name:<38s} {secs:8.2f}   {secs / base:8.1f}")
+        joins = climb.join_s - climb.climb_s
+        print(f"    take-off {plan.takeoff_makespan_s:.2f} s, its bound {bound.value_s:.2f} s "
+              f"(ratio {plan.takeoff_makespan_s / bound.value_s:.2f}), safe as planned "
+              f"{check.safe}; joins {joins.min():g}-{joins.max():g} s (median "
+              f"{np.median(joins):g})", flush=True)
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
-    if "--seeds" in args:
+    if "--climb" in args:
+        rest = [int(a) for a in args[args.index("--climb") + 1:]]
+        main_climb(rest or [500, 2000])
+    elif "--seeds" in args:
         main_seeds(args[args.index("--out") + 1] if "--out" in args else None)
     elif "--scale" in args:
         rest = [int(a) for a in args[args.index("--scale") + 1:]]

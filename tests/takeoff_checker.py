@@ -16,6 +16,15 @@ its own way:
    fly straight, so the relative position is linear and the smallest
    distance on that piece has a closed form.
 
+3. *Grounded UAVs* (``ground`` ``"present"`` or ``"occupied"`` in
+   launch.json). A UAV waiting before its launch, or landed after its
+   landing, is its column: the vertical segment from its pad (or its landing
+   point) up ``occupied_height_m`` (0 for ``"present"``). For every flying
+   UAV and every other UAV, the flyer's flight is cut at its own samples and
+   at the other's launch (or landing); each piece flown while the other is
+   on the ground is straight, and its distance to the column is the
+   distance of two segments in space (Ericson's clamped closest points).
+
 Use: ``check("DIR")`` returns the closest approach, the pairs closer than the
 threshold and how many pairs the second step examined;
 ``check("DIR", launch_s=...)`` checks the same paths with other launch times.
@@ -24,6 +33,16 @@ import json
 import os
 
 import numpy as np
+
+
+def ground_of(folder):
+    """The ground rule of launch.json and its column height (None under "absent")."""
+    with open(os.path.join(folder, "launch.json"), encoding="utf-8") as fh:
+        record = json.load(fh)
+    rule = record.get("ground", "absent")
+    if rule == "absent":
+        return rule, None
+    return rule, 0.0 if rule == "present" else float(record["occupied_height_m"])
 
 
 def read(folder):
@@ -69,6 +88,70 @@ def exact_pair(launch, flight, times, positions, i, j):
     return float(_piece_minimum(d[:-1], d[1:]).min())
 
 
+def segment_distance(p0, p1, q0, q1):
+    """Distance in space of segments p0-p1 and q0-q1 (rows), by clamped closest points."""
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a = np.einsum("ij,ij->i", d1, d1)
+    e = np.einsum("ij,ij->i", d2, d2)
+    f = np.einsum("ij,ij->i", d2, r)
+    c = np.einsum("ij,ij->i", d1, r)
+    b = np.einsum("ij,ij->i", d1, d2)
+    den = a * e - b * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(den > 1e-15 * np.maximum(a * e, 1e-300),
+                     np.clip((b * f - c * e) / den, 0.0, 1.0), 0.0)
+        s = np.where(e > 0, s, np.clip(-c / a, 0.0, 1.0))  # q a point
+        s = np.where(a > 0, s, 0.0)  # p a point
+        t = np.where(e > 0, (b * s + f) / e, 0.0)
+        # t outside [0, 1]: clamp it and recompute s for it
+        t_c = np.clip(t, 0.0, 1.0)
+        s = np.where((t != t_c) & (a > 0), np.clip((b * t_c - c) / a, 0.0, 1.0), s)
+    t = t_c
+    w = (p0 + s[:, None] * d1) - (q0 + t[:, None] * d2)
+    return np.sqrt(np.einsum("ij,ij->i", w, w))
+
+
+def ground_check(launch, flight, times, positions, thr, height):
+    """Flights against the columns of the grounded UAVs (module notes, step 3).
+
+    Returns the closest distance and the pairs (i, j), i < j, closer than thr.
+    """
+    n = launch.size
+    pads = positions[:, 0]
+    land = np.stack([_interp(times, positions[i], np.array([flight[i]]))[0] for i in range(n)])
+    best, below = np.inf, set()
+    step = np.sqrt((np.diff(positions, axis=1) ** 2).sum(axis=-1)).max()
+    for i in range(n):
+        air = times <= flight[i]
+        tau_i = np.concatenate([times[air], [flight[i]]])
+        pts = _interp(times, positions[i], tau_i)
+        for j in range(n):
+            if j == i:
+                continue
+            for foot, start, end in ((pads[j], -np.inf, launch[j]),
+                                     (land[j], launch[j] + flight[j], np.inf)):
+                horiz = np.sqrt(((pts[:, :2] - foot[:2]) ** 2).sum(axis=-1)).min()
+                if horiz > thr + step:
+                    continue
+                # i's flight while j is on the ground, on the absolute clock
+                a = max(launch[i], start)
+                b = min(launch[i] + flight[i], end)
+                if a >= b:
+                    continue
+                marks = np.concatenate([launch[i] + tau_i, [a, b]])
+                marks = np.unique(marks[(marks >= a) & (marks <= b)])
+                if marks.size < 2:
+                    continue
+                q = _interp(times, positions[i], marks - launch[i])
+                top = foot + np.array([0.0, 0.0, height])
+                d = segment_distance(q[:-1], q[1:], np.broadcast_to(foot, q[:-1].shape),
+                                     np.broadcast_to(top, q[:-1].shape)).min()
+                best = min(best, float(d))
+                if d < thr:
+                    below.add((min(i, j), max(i, j)))
+    return best, sorted(below)
+
+
 def check(folder, launch_s=None, dt=0.25, threshold=None):
     """Check every pair of a schedule's UAVs (see the module notes).
 
@@ -76,7 +159,8 @@ def check(folder, launch_s=None, dt=0.25, threshold=None):
     -------
     dict
         ``closest_m``, ``closest_pair``, ``pairs_below`` (list of (i, j)),
-        ``threshold_m`` and ``n_examined``.
+        ``threshold_m`` and ``n_examined``; with a grounded rule also
+        ``ground``, ``closest_ground_m`` and ``pairs_below_ground``.
     """
     launch, flight, times, positions, thr = read(folder)
     if launch_s is not None:
@@ -112,5 +196,11 @@ def check(folder, launch_s=None, dt=0.25, threshold=None):
                 best, best_pair = m, (i, j)
             if m < thr:
                 below.append((i, j))
-    return {"closest_m": best, "closest_pair": best_pair, "pairs_below": below,
-            "threshold_m": thr, "n_examined": examined}
+    out = {"closest_m": best, "closest_pair": best_pair, "pairs_below": below,
+           "threshold_m": thr, "n_examined": examined}
+    rule, height = ground_of(folder)
+    if rule != "absent":
+        g_best, g_below = ground_check(launch, flight, times, positions, thr, height)
+        out.update(ground=rule, closest_ground_m=g_best, pairs_below_ground=g_below,
+                   pairs_below=sorted(set(below) | set(g_below)))
+    return out

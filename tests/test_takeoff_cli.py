@@ -41,27 +41,39 @@ def test_it_writes_the_three_files_of_the_format(small, tmp_path, capsys, planne
                           "--json", "--launch-tolerance", "0.25")
     assert code == 0 and err == ""
     summary = json.loads(out)
-    for key in ("takeoff_makespan_s", "mission_makespan_s", "lower_bound_s", "closest_m",
-                "n_pairs_below_threshold", "safe", "settings", "planning_s", "verification_s"):
+    for key in ("takeoff_makespan_s", "formation_s", "mission_makespan_s", "longest_flight_s",
+                "lower_bound_s", "closest_planned_m", "n_pairs_below_threshold",
+                "safe_as_planned", "settings", "planning_s", "verification_s", "time_grid"):
         assert key in summary, key
-    assert summary["safe"] and summary["safe_within_tolerance"]
+    assert "safe" not in summary and "closest_m" not in summary  # only ever "as planned"
+    assert summary["safe_as_planned"] and summary["safe_within_tolerance"]
     assert summary["lower_bound_s"] <= summary["takeoff_makespan_s"] + 1e-9
+    assert summary["takeoff_makespan_s"] <= summary["formation_s"] + 1e-9
+    assert summary["longest_flight_s"] <= summary["mission_makespan_s"] + 1e-9
     launch = json.loads((out_dir / "launch.json").read_text())
     assert len(launch["launch_s"]) == len(launch["flight_s"]) == 40
     assert launch["planner"] == planner and launch["ground"] == "absent"
     paths = load_trajectories(out_dir / "paths.npz")
-    assert paths.positions.shape == (40, 201, 3) and paths.times[0] == 0.0
+    assert paths.times[0] == 0.0 and paths.metadata["time_grid"] == summary["time_grid"]
+    if planner == "climb-offsets":  # its own clock: 0.1 s in the joins (changed on purpose)
+        steps = np.unique(np.round(np.diff(paths.times), 9))
+        assert steps.tolist() == [0.1, 1.0] and paths.positions.shape[0] == 40
+        assert summary["formation_s"] > summary["takeoff_makespan_s"]
+    else:
+        assert paths.positions.shape == (40, 201, 3)
+        assert summary["formation_s"] == summary["takeoff_makespan_s"]
     assert json.loads((out_dir / "summary.json").read_text()) == \
         {k: v for k, v in summary.items() if k not in ("schema_version", "written_files")}
     check = takeoff_checker.check(out_dir)
     assert check["pairs_below"] == []
-    assert check["closest_m"] == pytest.approx(summary["closest_m"], abs=1e-9)
+    assert check["closest_m"] == pytest.approx(summary["closest_planned_m"], abs=1e-9)
 
 
 def test_text_output_and_force(small, tmp_path, capsys):
     out_dir = tmp_path / "plan"
     code, out, _ = _run(capsys, "--data", small, "--planner", "dsatur", "--out-dir", out_dir)
-    assert code == 0 and "dsatur take-off of 40 UAVs" in out and "safe in continuous time" in out
+    assert code == 0 and "dsatur take-off of 40 UAVs" in out and \
+        "safe as planned in continuous time" in out
     before = (out_dir / "launch.json").read_text()
     code, _, err = _run(capsys, "--data", small, "--planner", "launch-offsets", "--out-dir",
                         out_dir)
@@ -134,11 +146,16 @@ def test_launch_offsets_take_off_in_at_most_065_of_dsatur_on_the_default_swarm(d
 
 
 @pytest.mark.slow
-def test_climb_offsets_take_off_in_at_most_half_the_unchanged_bound(default_runs):
+def test_climb_offsets_beat_the_unchanged_bound_and_report_their_own(default_runs):
+    """The trackable profile (changed on purpose: 7-9 s joins, not 3 s) still takes off in
+    at most half the unchanged paths' bound; its summary gives its own bound only."""
     folder, summary = default_runs["climb-offsets"]
     unchanged = default_runs["launch-offsets"][1]["lower_bound_s"]
-    assert summary["unchanged_lower_bound_s"] == pytest.approx(unchanged)
+    assert "unchanged_lower_bound_s" not in summary and "ratio_to_unchanged_bound" not in summary
     assert summary["takeoff_makespan_s"] <= 0.5 * unchanged
+    assert summary["lower_bound_s"] <= summary["takeoff_makespan_s"]
+    assert summary["ratio_to_bound"] == pytest.approx(summary["takeoff_makespan_s"]
+                                                      / summary["lower_bound_s"])
     assert takeoff_checker.check(folder)["pairs_below"] == []
 
 
@@ -171,6 +188,6 @@ def test_fly_writes_the_flown_paths_and_their_closest_approach(small, tmp_path, 
 def test_the_same_parameters_give_the_same_bytes(small, tmp_path, capsys):
     for name in ("a", "b"):
         assert _run(capsys, "--data", small, "--planner", "climb-offsets", "--out-dir",
-                    tmp_path / name, "--seed", "3", "--launch-tolerance", "0.25")[0] == 0
+                    tmp_path / name, "--search-seed", "3", "--launch-tolerance", "0.25")[0] == 0
     for file in ("launch.json", "paths.npz"):
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes()

@@ -62,8 +62,8 @@ def test_a_baseline_writes_the_three_files_and_the_checker_agrees(small, tmp_pat
     assert max(launch["flight_s"]) <= paths.times[-1] + 1e-9
     check = takeoff_checker.check(out_dir)
     assert len(check["pairs_below"]) == summary["n_pairs_below_threshold"]
-    assert summary["safe"] == (check["pairs_below"] == [])
-    assert check["closest_m"] == pytest.approx(summary["closest_m"], abs=1e-9)
+    assert summary["safe_as_planned"] == (check["pairs_below"] == [])
+    assert check["closest_m"] == pytest.approx(summary["closest_planned_m"], abs=1e-9)
     assert summary["lower_bound_s"] is None  # the paths changed: no bound of ours applies
     assert summary["baseline"]["n_reached"] <= 30
     assert json.loads((out_dir / "summary.json").read_text()) == \
@@ -76,9 +76,9 @@ def test_layers_keep_2r_as_planned_and_orca_reports_its_pad_pairs(small, tmp_pat
                             tmp_path / planner, "--json")
         summary = json.loads(out)
         if planner == "layers":
-            assert summary["safe"] and summary["baseline"]["n_waves"] >= 1
+            assert summary["safe_as_planned"] and summary["baseline"]["n_waves"] >= 1
         else:  # launched at once, the pads closer than 2R are below 2R at the launch
-            assert summary["baseline"]["pad_pairs"] > 0 and not summary["safe"]
+            assert summary["baseline"]["pad_pairs"] > 0 and not summary["safe_as_planned"]
 
 
 @pytest.mark.parametrize("planner", ["dsatur", "launch-offsets", "layers"])

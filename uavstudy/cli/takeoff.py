@@ -20,6 +20,9 @@ CAP_S = 3600.0
 DEFAULT_BUDGET = 60
 CLIMB_HEIGHT = 0.0
 JOIN_TIME = 30.0
+# uavstudy.takeoff.ground.GROUND_RULES and OCCUPIED_HEIGHT_M
+GROUND_RULES = ("absent", "present", "occupied")
+OCCUPIED_HEIGHT = 1.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,8 +34,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "air from its launch to its landing), also when every launch errs by up "
                     "to the launch tolerance. Writes DIR/launch.json (launch_s and flight_s, "
                     "one number per UAV), DIR/paths.npz (the planned paths on their flight "
-                    "clock) and DIR/summary.json (makespans, a proven lower bound, the "
-                    "closest approach, timings). The baselines orca and layers change the "
+                    "clock) and DIR/summary.json (makespans, the time until every UAV is in "
+                    "formation, a proven lower bound, the closest approach as planned, "
+                    "timings; safe_as_planned says whether the plan keeps 2R + margin, never "
+                    "whether a flight does). The baselines orca and layers change the "
                     "paths and write the same three files; --fly adds DIR/flown.npz (the "
                     "positions as flown, on the clock of paths.npz). "
                     f"The take-off may last {CAP_S:g} s at most: "
@@ -53,8 +58,19 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="metres added to 2R, >= 0 (default: 0)")
     p.add_argument("--launch-tolerance", type=float_arg, default=0.0, metavar="S",
                    help="seconds by which every launch may err, >= 0 (default: 0)")
-    p.add_argument("--seed", type=int_arg, default=0, metavar="S",
-                   help="seed of the local search (and of --fly's gusts), >= 0 (default: 0)")
+    p.add_argument("--search-seed", type=int_arg, default=None, metavar="S",
+                   help="seed of the planner's local search (and, unless its own seed is "
+                        "given, of --fly's gusts), >= 0 (default: 0)")
+    p.add_argument("--seed", type=int_arg, default=None, metavar="S",
+                   help=argparse.SUPPRESS)  # the former name of --search-seed
+    p.add_argument("--ground", default="absent", choices=GROUND_RULES,
+                   help="what a UAV is before its launch and after its landing: absent (not "
+                        "there), present (a point on its pad, chapter 4's rule) or occupied "
+                        "(an obstacle: the column above its pad, --occupied-height high, kept "
+                        "2R + margin from); default: absent")
+    p.add_argument("--occupied-height", type=float_arg, default=None, metavar="H",
+                   help=f"--ground occupied: height of a grounded UAV's column, metres, in "
+                        f"[0, 100] (default: {OCCUPIED_HEIGHT:g})")
     p.add_argument("--budget", type=int_arg, default=DEFAULT_BUDGET, metavar="N",
                    help=f"rounds of squeaky-wheel reordering, >= 0 (default: {DEFAULT_BUDGET})")
     p.add_argument("--climb-height", type=float_arg, default=None, metavar="H",
@@ -69,6 +85,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--layers-launch", default="waves", choices=LAYER_LAUNCH,
                    help="layers: the fewest launch waves the pads need, or every UAV at once "
                         "(default: waves)")
+    p.add_argument("--altitude-cap", type=float_arg, default=None, metavar="Z",
+                   help="layers: the highest layer allowed, metres, >= 0 (default: none); a "
+                        "colouring that needs a higher one is refused")
     p.add_argument("--fly", action="store_true",
                    help="also fly the schedule through chapter 1's flight model (one random "
                         "stream per UAV, seeded by --seed): DIR/flown.npz and the closest "
@@ -101,12 +120,29 @@ def _check(args: argparse.Namespace) -> None:
     positive(args.collision_radius, "--collision-radius")
     real(args.margin, "--margin", minimum=0.0)
     real(args.launch_tolerance, "--launch-tolerance", minimum=0.0)
-    positive_int(args.seed, "--seed", minimum=0)
+    if args.seed is not None:
+        if args.search_seed is not None:
+            raise InputError("give --search-seed once (--seed is its former name)")
+        from ._common import deprecation
+
+        deprecation("takeoff --seed", "takeoff --search-seed")
+        args.search_seed = args.seed
+    if args.search_seed is None:
+        args.search_seed = 0
+    args.seed = args.search_seed  # what --fly and the baselines read
+    positive_int(args.search_seed, "--search-seed", minimum=0)
     positive_int(args.budget, "--budget", minimum=0)
+    if args.occupied_height is not None:
+        if args.ground != "occupied":
+            raise InputError("--occupied-height applies only to --ground occupied")
+        real(args.occupied_height, "--occupied-height", minimum=0.0, maximum=100.0)
     if args.planner != "climb-offsets" and (args.climb_height is not None
                                             or args.join_time is not None):
         raise InputError("--climb-height and --join-time apply only to --planner climb-offsets")
     baseline = args.planner in BASELINES
+    if baseline and args.ground != "absent":
+        raise InputError(f"--ground {args.ground} applies only to the take-off planners "
+                         f"({', '.join(PLANNERS)}), not to --planner {args.planner}")
     if baseline and args.launch_tolerance > 0:
         raise InputError(f"--launch-tolerance applies only to the take-off planners "
                          f"({', '.join(PLANNERS)}), not to --planner {args.planner}")
@@ -114,6 +150,10 @@ def _check(args: argparse.Namespace) -> None:
         raise InputError("--orca-launches applies only to --planner orca")
     if args.layers_launch != "waves" and args.planner != "layers":
         raise InputError("--layers-launch applies only to --planner layers")
+    if args.altitude_cap is not None:
+        if args.planner != "layers":
+            raise InputError("--altitude-cap applies only to --planner layers")
+        real(args.altitude_cap, "--altitude-cap", minimum=0.0)
     if not args.fly and (args.wind_gust is not None or args.sensor_noise is not None
                          or args.rotorpy):
         raise InputError("--wind-gust, --sensor-noise and --rotorpy apply only with --fly")
@@ -182,6 +222,7 @@ def _orca_launches(path: str, n_uavs: int):
 
 def _baseline(args: argparse.Namespace, swarm):
     """ORCA or the altitude layers as a take-off schedule, its check and its summary."""
+    from .._checks import InputError
     from ..takeoff import TakeoffSchedule, summarize, verify_takeoff
     from ..takeoff.layers import layer_takeoff
     from ..takeoff.orca import orca_takeoff
@@ -193,12 +234,17 @@ def _baseline(args: argparse.Namespace, swarm):
                   else _orca_launches(args.orca_launches, swarm.n_uavs))
         run = orca_takeoff(swarm.positions, clock, launch, radius, margin, seed=args.seed)
     else:
-        run = layer_takeoff(swarm.positions, clock, radius, margin, launch=args.layers_launch)
+        try:
+            run = layer_takeoff(swarm.positions, clock, radius, margin, launch=args.layers_launch,
+                                altitude_cap=args.altitude_cap)
+        except InputError as exc:
+            raise InputError(str(exc).replace("altitude cap", "--altitude-cap", 1)) from None
     settings = {**run.settings, "launch_tolerance_s": 0.0}
     schedule = TakeoffSchedule(run.launch_s, run.positions, run.times, run.flight_s,
                                run.planner, settings)
     check = verify_takeoff(schedule)
-    summary = summarize(schedule, check, None, planning_s=run.run_seconds)
+    summary = summarize(schedule, check, None, planning_s=run.run_seconds,
+                        in_formation_s=run.in_formation_s)
     summary["baseline"] = {k: v for k, v in run.metrics().items()
                            if k not in ("planner", "n_uavs")}
     return schedule, summary
@@ -236,8 +282,9 @@ def _takeoff(args: argparse.Namespace) -> int:
         schedule, summary = _baseline(args, swarm)
     else:
         run = run_takeoff(swarm, args.planner, launch_tolerance=args.launch_tolerance,
-                          seed=args.seed, budget=args.budget, climb_height=args.climb_height,
-                          join_time=args.join_time)
+                          search_seed=args.search_seed, budget=args.budget,
+                          climb_height=args.climb_height, join_time=args.join_time,
+                          ground=args.ground, occupied_height=args.occupied_height)
         schedule, summary = run.schedule, run.summary()
     summary = {"data": str(args.data), **summary}
     flown = None
@@ -263,14 +310,21 @@ def _print_text(s: dict) -> None:
     ratio = "" if s["ratio_to_bound"] is None else f" ({s['ratio_to_bound']:.3f}x)"
     bound = ("no lower bound (the paths changed)" if s["lower_bound_s"] is None
              else f"lower bound {s['lower_bound_s']:.2f} s{ratio}")
-    print(f"  take-off      {s['takeoff_makespan_s']:.2f} s; mission {s['mission_makespan_s']:.2f} "
-          f"s; {bound}")
+    print(f"  take-off      {s['takeoff_makespan_s']:.2f} s; in formation "
+          f"{s['formation_s']:.2f} s; mission {s['mission_makespan_s']:.2f} s (longest flight "
+          f"{s['longest_flight_s']:.2f} s); {bound}")
     if s["planner"] == "climb-offsets":
-        print(f"                lower bound for the unchanged paths "
-              f"{s['unchanged_lower_bound_s']:.2f} s")
-    closest = "none within reach" if s["closest_m"] is None else f"{s['closest_m']:.6f} m"
-    state = "safe" if s["safe"] else f"NOT safe: {s['n_pairs_below_threshold']} pairs below"
-    print(f"  check         {state} in continuous time; closest approach {closest}")
+        c = s["climb"]
+        print(f"                climb-first paths: joins of {c['join_duration_s_range'][0]:g}-"
+              f"{c['join_duration_s_range'][1]:g} s within the trackable limits, "
+              f"{c['n_samples']} samples ({s['time_grid']}); the bound is that of launch "
+              f"delays of these paths")
+    closest = ("none within reach" if s["closest_planned_m"] is None
+               else f"{s['closest_planned_m']:.6f} m")
+    state = ("safe as planned" if s["safe_as_planned"]
+             else f"NOT safe as planned: {s['n_pairs_below_threshold']} pairs below")
+    print(f"  check         {state} in continuous time (ground rule {s['ground']}); closest "
+          f"approach {closest}")
     if st["launch_tolerance_s"] > 0:
         tol = ("safe" if s["safe_within_tolerance"] else
                f"{s['n_pairs_unsafe_within_tolerance']} pairs unsafe")

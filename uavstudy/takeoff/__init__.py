@@ -1,8 +1,9 @@
 """The study's own take-off (beyond the paper): launch times, a climb-first profile, a lower bound.
 
 Chapter 4 launches whole batches at a uniform delay. This wing gives every UAV
-its own launch time instead, in continuous time and under the ``"absent"``
-ground rule, and says how close to the best possible that is:
+its own launch time instead, in continuous time, under the ``"absent"``
+ground rule by default (or one where waiting and landed UAVs count), and
+says how close to the best possible that is, as planned:
 
 * :mod:`.schedule` -- :class:`TakeoffSchedule`, the format every planner
   returns, and its three files (``launch.json``, ``paths.npz``,
@@ -17,7 +18,10 @@ ground rule, and says how close to the best possible that is:
   ``climb-offsets``;
 * :mod:`.bounds` -- a proven lower bound for given paths (clique ordering and
   an exact MILP on the densest clusters);
-* :mod:`.climb` -- the climb-first profile;
+* :mod:`.climb` -- the climb-first profile, whose joins a tracking autopilot
+  follows, on a stated clock (10 Hz in the joins);
+* :mod:`.ground` -- the ground rules (``"absent"``, ``"present"``,
+  ``"occupied"``): what a UAV is before its launch and after its landing;
 * :mod:`.run` -- plan, verify, bound and fly one take-off.
 
 It imports :mod:`uavstudy.data`, :mod:`uavstudy.icdab` and the base modules only.
@@ -29,13 +33,21 @@ from .bounds import lower_bound
 from .bounds import ordering_bound
 from .bounds import pad_wait_bound
 from .climb import CLIMB_DEFAULTS
+from .climb import TRACKING_LIMITS
 from .climb import ClimbPaths
 from .climb import climb_first_paths
+from .climb import trackable_limits
 from .greedy import batch_launches
 from .greedy import earliest_launch
 from .greedy import eject_latest
 from .greedy import greedy_launches
+from .greedy import precedence_order
 from .greedy import squeaky_wheel
+from .ground import GROUND_RULES
+from .ground import OCCUPIED_HEIGHT_M
+from .ground import GroundRule
+from .ground import check_pads
+from .ground import ground_rule
 from .greedy import wait_order
 from .planners import HAIR_S
 from .planners import PLANNERS
@@ -66,18 +78,23 @@ __all__ = [
     "CLIMB_DEFAULTS",
     "ClimbPaths",
     "ForbiddenShifts",
+    "GROUND_RULES",
+    "GroundRule",
     "HAIR_S",
     "LAUNCH_FILE",
     "LowerBound",
+    "OCCUPIED_HEIGHT_M",
     "PATHS_FILE",
     "PLANNERS",
     "SUMMARY_FILE",
     "ScheduleCheck",
     "TAKEOFF_CAP_S",
+    "TRACKING_LIMITS",
     "TakeoffRun",
     "TakeoffSchedule",
     "batch_launches",
     "check_margin",
+    "check_pads",
     "climb_first_paths",
     "cluster_optimum",
     "cluster_order",
@@ -87,6 +104,7 @@ __all__ = [
     "flight_paths",
     "forbidden_shifts",
     "greedy_launches",
+    "ground_rule",
     "lower_bound",
     "ordering_bound",
     "pad_wait_bound",
@@ -95,11 +113,13 @@ __all__ = [
     "plan_dsatur",
     "plan_launch_offsets",
     "plan_takeoff",
+    "precedence_order",
     "read_schedule",
     "run_takeoff",
     "squeaky_wheel",
     "summarize",
     "takeoff_swarm",
+    "trackable_limits",
     "verify_takeoff",
     "wait_order",
 ]

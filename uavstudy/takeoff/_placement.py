@@ -11,13 +11,21 @@ the union's component and the last time lies in no interval, so the result
 is that component's end -- exactly one of the ``L_v + hi``, the same bits as
 the sorted sweep of :func:`.greedy.earliest_launch`, whatever the order of
 the intervals.
+
+Under a ground rule where waiting UAVs count (:mod:`.ground`) an interval
+may have no end (``u`` must launch before ``v`` passes its pad): when the
+component around ``t_min`` has none, :func:`greedy` places the UAV at the
+latest safe time at or before ``t_min`` instead (:func:`place_before`, the
+start of that component: one of the ``L_v + lo``), and the schedule starts
+earlier. Without such intervals the search never looks back, and its
+results are those it gave before.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-__all__ = ["compact", "greedy", "place"]
+__all__ = ["compact", "greedy", "place", "place_before"]
 
 
 @njit(cache=True, nogil=True)
@@ -39,22 +47,49 @@ def place(indptr, other, lo, hi, u, launch, placed, t_min):
 
 
 @njit(cache=True, nogil=True)
+def place_before(indptr, other, lo, hi, u, launch, placed, t_max):
+    """Latest ``t <= t_max`` safe for UAV ``u`` against the UAVs ``placed`` (-inf: none)."""
+    t = t_max
+    moved = True
+    while moved:
+        moved = False
+        for e in range(indptr[u], indptr[u + 1]):
+            v = other[e]
+            if not placed[v]:
+                continue
+            base = launch[v]
+            if base + lo[e] < t and base + hi[e] > t:
+                t = base + lo[e]
+                moved = True
+    return t
+
+
+@njit(cache=True, nogil=True)
 def greedy(indptr, other, lo, hi, order, cap):
     """Place the UAVs in ``order``; returns the launch times and the first UAV over ``cap``.
 
-    The second value is -1 when every UAV launches by ``cap``; else the
-    launch times are complete up to that UAV, which holds its earliest time.
+    Each UAV goes to its earliest safe time from 0, or, when no time from 0
+    is safe, to its latest safe time before 0 (module notes). The second
+    value is -1 when the take-off lasts at most ``cap``; else the launch
+    times are complete up to that UAV, which holds the time it got (infinite
+    when none is safe).
     """
     n = indptr.size - 1
     launch = np.zeros(n)
     placed = np.zeros(n, dtype=np.bool_)
+    first, last = 0.0, 0.0
     for u in order:
         t = place(indptr, other, lo, hi, u, launch, placed, 0.0)
+        if t == np.inf:
+            t = place_before(indptr, other, lo, hi, u, launch, placed, 0.0)
         launch[u] = t
-        if t > cap:
+        if not np.isfinite(t):
+            return launch, u
+        first, last = min(first, t), max(last, t)
+        if not last - first <= cap:
             return launch, u
         placed[u] = True
-    return launch, -1
+    return launch - first, -1
 
 
 @njit(cache=True, nogil=True)

@@ -40,8 +40,8 @@ BASELINE_COLUMNS = (
     "planner", "n_uavs", "closest_m", "n_pairs_below_2r", "pad_pairs",
     "pairs_below_2r_beyond_pads", "last_conflict_beyond_pads_s", "goals_reached",
     "n_reached", "arrival_delay_median_s", "arrival_delay_max_s", "path_increase_total_m",
-    "path_increase_median_m", "path_increase_max_m", "takeoff_makespan_s", "mission_makespan_s",
-    "run_seconds", "check_seconds",
+    "path_increase_median_m", "path_increase_max_m", "takeoff_makespan_s", "formation_s",
+    "mission_makespan_s", "longest_flight_s", "run_seconds", "check_seconds",
 )
 
 
@@ -119,6 +119,9 @@ class BaselineRun(SummaryDisplay):
         Run time of the planner and of the separation check.
     extra : dict
         Planner-specific figures (for example the layers and waves).
+    in_formation_s : numpy.ndarray or None
+        Seconds after its launch at which each UAV is in formation (the
+        layers: at its cruise altitude); None: from its launch.
     """
 
     planner: str
@@ -137,6 +140,7 @@ class BaselineRun(SummaryDisplay):
     run_seconds: float
     check_seconds: float
     extra: dict = field(default_factory=dict)
+    in_formation_s: np.ndarray | None = None
 
     @property
     def n_pairs_below_2r(self) -> int:
@@ -172,6 +176,17 @@ class BaselineRun(SummaryDisplay):
         """Last landing minus first launch, seconds."""
         return float((self.launch_s + self.flight_s).max() - self.launch_s.min())
 
+    @property
+    def formation_s(self) -> float:
+        """From the first launch until every UAV is in formation (:attr:`in_formation_s`)."""
+        f = 0.0 if self.in_formation_s is None else np.asarray(self.in_formation_s)
+        return float((self.launch_s + f).max() - self.launch_s.min())
+
+    @property
+    def longest_flight_s(self) -> float:
+        """The longest time a UAV is in the air, seconds."""
+        return float(self.flight_s.max())
+
     def metrics(self) -> dict:
         """One flat, JSON-able row (:data:`BASELINE_COLUMNS`, then :attr:`extra`)."""
         delay = self.arrival_delay_s[self.reached]
@@ -190,7 +205,9 @@ class BaselineRun(SummaryDisplay):
                "path_increase_median_m": float(np.median(inc)),
                "path_increase_max_m": float(inc.max()),
                "takeoff_makespan_s": self.takeoff_makespan_s,
+               "formation_s": self.formation_s,
                "mission_makespan_s": self.mission_makespan_s,
+               "longest_flight_s": self.longest_flight_s,
                "run_seconds": self.run_seconds, "check_seconds": self.check_seconds}
         return {**row, **self.extra}
 

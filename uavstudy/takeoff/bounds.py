@@ -31,6 +31,16 @@ Proof of the bound, in three steps.
    the bound is the same on every machine), and its dual bound is used.
 3. The largest of these bounds holds, for every safe schedule of these paths.
 
+What it bounds: pure launch delays of fixed paths -- every schedule that
+flies exactly these paths, each shifted by its launch time, under the ground
+rule of the shifts (``"absent"`` in the take-off chapters: a waiting or
+landed UAV is not there; under ``"present"`` or ``"occupied"`` the shifts
+hold the grounded UAVs too, and the bound holds for those schedules). A
+planner that changes the paths is not bounded by the bound of the old ones:
+the climb-first planner has its own, the bound of launch delays of the
+climb-first paths (:func:`lower_bound` on their shifts), and its ratio to
+that bound is the one to read.
+
 The programme's bound is rounded down by ``1e-6 (1 + H)`` seconds, the slack
 of the solver's feasibility tolerances.
 """
@@ -157,6 +167,10 @@ def lower_bound(shifts: ForbiddenShifts, launch_tolerance: float = 0.0, *,
                 time_limit: float = 60.0) -> LowerBound:
     """The clique ordering bound, tightened by an exact MILP on the densest clusters.
 
+    A bound on pure launch delays of the fixed paths whose shifts are given,
+    under their ground rule (module notes): for the climb-first paths, the
+    climb-first planner's own bound.
+
     Parameters
     ----------
     shifts : ForbiddenShifts
@@ -252,7 +266,7 @@ def _sub_shifts(shifts: ForbiddenShifts, uavs: list) -> ForbiddenShifts:
     keep = (index[shifts.pair_i] >= 0) & (index[shifts.pair_j] >= 0)
     return ForbiddenShifts(len(uavs), index[shifts.pair_i[keep]], index[shifts.pair_j[keep]],
                            shifts.lo[keep], shifts.hi[keep], shifts.threshold,
-                           shifts.launch_tolerance)
+                           shifts.launch_tolerance, shifts.ground)
 
 
 def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.0,

@@ -25,6 +25,16 @@ on; placing them first packs each cluster from the start, and the UAVs with
 few conflicts fill the gaps. The planner (:func:`.planners.plan_launch_offsets`)
 puts the densest clusters' UAVs before them, in the order of their exact
 optimal schedules.
+
+Under a ground rule where waiting and landed UAVs count (:mod:`.ground`) some
+intervals have no end: a UAV whose pad another passes must launch before
+that one gets there, and one whose destination another passes must land
+after it. Each such interval says which of the two to place first (then the
+other gets a lower bound, which the greedy rule handles):
+:func:`precedence_order` sorts an order topologically by them, keeping it
+where it can, and the squeaky wheel's every round is sorted so; a round in
+which some UAV still has no safe time is skipped. Without such intervals
+the order is left as it is.
 """
 from __future__ import annotations
 
@@ -39,6 +49,7 @@ __all__ = [
     "earliest_launch",
     "eject_latest",
     "greedy_launches",
+    "precedence_order",
     "squeaky_wheel",
     "wait_order",
 ]
@@ -98,9 +109,14 @@ def _place(rows: _Rows, u: int, launch: np.ndarray, placed: np.ndarray, cap: flo
 
 
 def _over_cap(rows: _Rows, u: int, placed: np.ndarray, cap: float, t: float):
+    before = int(placed[rows.of(u)[0]].sum())
+    if not np.isfinite(t):
+        raise InputError(f"UAV {u} has no safe launch time against the {before} UAVs placed "
+                         f"before it (under its ground rule, one must launch before and "
+                         f"another after it)")
     raise InputError(f"UAV {u} cannot launch by the {cap:g} s cap on the take-off: every "
-                     f"earlier time conflicts with one of the {int(placed[rows.of(u)[0]].sum())} "
-                     f"UAVs placed before it (its earliest safe launch is {t:.1f} s)")
+                     f"earlier time conflicts with one of the {before} UAVs placed before it "
+                     f"(its earliest safe launch is {t:.1f} s)")
 
 
 def greedy_launches(shifts: ForbiddenShifts | _Rows, order, cap: float = np.inf) -> np.ndarray:
@@ -118,7 +134,9 @@ def greedy_launches(shifts: ForbiddenShifts | _Rows, order, cap: float = np.inf)
     Returns
     -------
     numpy.ndarray, shape (n,)
-        Launch times, the first 0.
+        Launch times, the first 0. A UAV with no safe time from the first
+        launch on goes to its latest safe time before it (an interval without
+        end, :mod:`._placement`).
     """
     rows = shifts if isinstance(shifts, _Rows) else _Rows(shifts)
     order = np.asarray(order, dtype=np.int64)
@@ -135,6 +153,67 @@ def greedy_launches(shifts: ForbiddenShifts | _Rows, order, cap: float = np.inf)
 def _compact(rows: _Rows, launch: np.ndarray) -> np.ndarray:
     """Move each UAV, latest first, to its earliest time against all others (never later)."""
     return compact(*rows.csr, launch, np.argsort(-launch, kind="stable"))
+
+
+def _precedence_edges(shifts: ForbiddenShifts):
+    """``(first, second)``: pairs whose interval without end says which to place first."""
+    upper = np.isinf(shifts.hi) & np.isfinite(shifts.lo)  # L_j <= L_i + lo: place j first
+    lower = np.isinf(shifts.lo) & np.isfinite(shifts.hi)  # L_j >= L_i + hi: place i first
+    first = np.concatenate([shifts.pair_j[upper], shifts.pair_i[lower]])
+    second = np.concatenate([shifts.pair_i[upper], shifts.pair_j[lower]])
+    return first, second
+
+
+def precedence_order(shifts: ForbiddenShifts, order) -> np.ndarray:
+    """``order`` sorted topologically by the intervals without end (module notes).
+
+    Kahn's algorithm, always taking the UAV ready soonest in ``order``; on a
+    cycle, the first remaining UAV of ``order`` goes next. Without such
+    intervals, ``order`` itself.
+
+    Examples
+    --------
+    UAV 1 must launch before UAV 0 passes its pad (``L_1 - L_0 <= 4``):
+
+    >>> f = ForbiddenShifts(3, np.array([0]), np.array([1]), np.array([4.0]),
+    ...                     np.array([np.inf]), 1.0)
+    >>> precedence_order(f, [0, 2, 1]).tolist()
+    [2, 1, 0]
+    """
+    import heapq
+
+    order = np.asarray(order, dtype=np.int64)
+    first, second = _precedence_edges(shifts)
+    if first.size == 0:
+        return order
+    n = shifts.n_uavs
+    rank = np.empty(n, dtype=np.int64)
+    rank[order] = np.arange(order.size)
+    key = np.unique(first * n + second)
+    first, second = key // n, key % n
+    indeg = np.bincount(second, minlength=n)
+    succ = [[] for _ in range(n)]
+    for a, b in zip(first.tolist(), second.tolist()):
+        succ[a].append(b)
+    ready = [(int(rank[u]), int(u)) for u in range(n) if indeg[u] == 0]
+    heapq.heapify(ready)
+    done = np.zeros(n, dtype=bool)
+    out = []
+    pending = iter(order.tolist())
+    while len(out) < n:
+        if ready:
+            _, u = heapq.heappop(ready)
+            if done[u]:
+                continue
+        else:  # a cycle: the first UAV of the order not yet placed
+            u = next(v for v in pending if not done[v])
+        done[u] = True
+        out.append(u)
+        for v in succ[u]:
+            indeg[v] -= 1
+            if indeg[v] == 0 and not done[v]:
+                heapq.heappush(ready, (int(rank[v]), v))
+    return np.array(out, dtype=np.int64)
 
 
 def wait_order(shifts: ForbiddenShifts) -> np.ndarray:
@@ -185,6 +264,9 @@ def squeaky_wheel(shifts: ForbiddenShifts, order=None, *, budget: int = 60, seed
     rng = as_rng(seed, "seed")
     rows = _Rows(shifts)
     order = wait_order(shifts) if order is None else np.asarray(order, dtype=np.int64)
+    grounded = shifts.ground.grounded_count
+    if grounded:
+        order = precedence_order(shifts, order)
     launch = _compact(rows, greedy_launches(rows, order, cap))
     history = [float(launch.max())]
     best_launch, best_order = eject_latest(rows, launch, eject_budget, rng), order.copy()
@@ -197,7 +279,15 @@ def squeaky_wheel(shifts: ForbiddenShifts, order=None, *, budget: int = 60, seed
         jump = rng.integers(1, max(2, rows.n // 4), size=rows.n)
         rank[late] -= jump[late] + 0.5  # ahead by a random number of places
         current = np.argsort(rank, kind="stable")
-        launch = _compact(rows, greedy_launches(rows, current, cap))
+        if grounded:
+            current = precedence_order(shifts, current)
+            try:
+                launch = _compact(rows, greedy_launches(rows, current, cap))
+            except InputError:  # some UAV has no safe time in this order: skip the round
+                history.append(float("nan"))
+                continue
+        else:
+            launch = _compact(rows, greedy_launches(rows, current, cap))
         history.append(float(launch.max()))
         # the round's schedule after ejection moves competes; the next round starts from it
         # before them, so that the reordering keeps its own course
@@ -205,7 +295,7 @@ def squeaky_wheel(shifts: ForbiddenShifts, order=None, *, budget: int = 60, seed
         if moved.max() < best_launch.max():
             best_launch, best_order = moved, current.copy()
     return {"launch_s": best_launch, "order": best_order, "history": history,
-            "first_s": history[0], "squeaky_s": min(history)}
+            "first_s": history[0], "squeaky_s": float(np.nanmin(history))}
 
 
 def eject_latest(shifts, launch_s, budget: int = 2000, seed=0, blockers: int = 2) -> np.ndarray:
@@ -298,10 +388,14 @@ def batch_launches(shifts: ForbiddenShifts, batches, cap: float = np.inf) -> np.
             mask = placed[v]
             starts.append(launch[v[mask]] + lo_u[mask])
             ends.append(launch[v[mask]] + hi_u[mask])
-        t = earliest_launch(np.concatenate(starts), np.concatenate(ends))
-        if t > cap:
+        starts, ends = np.concatenate(starts), np.concatenate(ends)
+        t = earliest_launch(starts, ends)
+        if t == np.inf:  # an interval without end: the latest safe time before 0
+            t = -earliest_launch(-ends, -starts)
+        span = max(launch[placed].max(initial=t), t) - min(launch[placed].min(initial=t), t)
+        if not span <= cap:
             raise InputError(f"batch {b} ({len(members)} UAVs, first {members[0]}) cannot launch "
-                             f"by the {cap:g} s cap on the take-off (earliest {t:.1f} s)")
+                             f"within the {cap:g} s cap on the take-off (safe at {t:.1f} s)")
         launch[members] = t
         placed[members] = True
-    return launch
+    return launch - launch.min()

@@ -40,6 +40,14 @@ cruise starts at rest); the layers are assigned greedily under that order
 (later waves first, each UAV the lowest layer that no conflicting UAV holds
 and that lies below every earlier-wave pad neighbour's).
 
+*Altitude cap.* The layers stack up from the base altitude one spacing
+apart; with ``altitude_cap`` (metres, e.g. a regulator's 120 m) a colouring
+that needs a layer above it is refused with one line naming the layers
+needed and those that fit. The figures that show what the layers cost are
+the time until every UAV is at its cruise layer (``formation_s``: the last
+end of a climb) and the longest time a UAV is in the air
+(``longest_flight_s``), besides the take-off and mission makespans.
+
 What is checked is the schedule as planned, in continuous time
 (:class:`.baselines.BaselineRun`); what it does as flown is
 :func:`.flown.fly_takeoff`'s question.
@@ -255,7 +263,8 @@ def layer_takeoff(positions: Any, times: Any, collision_radius: float = COLLISIO
                   margin: float = 0.0, *, launch: str = "waves", flight_s: Any = None,
                   base_altitude: float | None = None, layer_spacing: float | None = None,
                   climb_speed: float = 1.5, climb_acceleration: float = 0.5,
-                  wave_delay: float | None = None) -> BaselineRun:
+                  wave_delay: float | None = None,
+                  altitude_cap: float | None = None) -> BaselineRun:
     """Altitude layers for the planned horizontal tracks, climbs and descents on the pads.
 
     Beyond the paper (the module notes).
@@ -283,13 +292,18 @@ def layer_takeoff(positions: Any, times: Any, collision_radius: float = COLLISIO
     wave_delay : float, optional
         Seconds between waves, a whole number of samples (default: the first
         sample at which a climb has risen the threshold).
+    altitude_cap : float, optional
+        The highest layer allowed, metres (default: none); a colouring that
+        needs a higher one is refused (module notes).
 
     Returns
     -------
     BaselineRun
         ``planner='layers'``; ``extra`` holds ``n_layers``, ``top_altitude_m``,
-        ``n_waves``, ``wave_clique_bound``, ``wave_delay_s``,
-        ``n_landing_holds`` and ``share_unflyable``.
+        ``altitude_cap_m``, ``n_waves``, ``wave_clique_bound``,
+        ``wave_delay_s``, ``n_landing_holds`` and ``share_unflyable``;
+        ``in_formation_s`` each UAV's climb to its layer (the metrics'
+        ``formation_s``).
 
     Examples
     --------
@@ -327,10 +341,16 @@ def layer_takeoff(positions: Any, times: Any, collision_radius: float = COLLISIO
         waves, clique, delay = np.zeros(n, dtype=np.int64), 1, 0.0
         layer = assign_layers(n, conflicts)
     heights = base + spacing * layer
+    cap = None if altitude_cap is None else real(altitude_cap, "altitude_cap", minimum=0.0)
+    if cap is not None and heights.max() > cap + 1e-9:
+        fit = max(int(np.floor((cap - base) / spacing + 1e-9)) + 1, 0)
+        raise InputError(f"altitude layers need {int(layer.max()) + 1} layers, up to "
+                         f"{heights.max():.1f} m; the altitude cap of {cap:g} m holds {fit} "
+                         f"from the base at {base:.1f} m, {spacing:g} m apart")
     launch_out = delay * waves
     gap = _wave_delay(wave_delay, thr, period, v, a)
-    pos, own_t, flight_out, hold = _layered_paths(plan, end, heights, period, v, a, launch_out,
-                                                  layer, (gap, thr))
+    pos, own_t, flight_out, hold, climb_s = _layered_paths(plan, end, heights, period, v, a,
+                                                           launch_out, layer, (gap, thr))
     run_seconds = time.perf_counter() - started
     from .flown import closest_on_one_clock
 
@@ -343,15 +363,16 @@ def layer_takeoff(positions: Any, times: Any, collision_radius: float = COLLISIO
     settings = {"collision_radius_m": radius, "margin_m": margin, "threshold_m": thr,
                 "ground": "absent", "launch": mode, "base_altitude_m": base,
                 "layer_spacing_m": spacing, "climb_speed_m_s": v,
-                "climb_acceleration_m_s2": a, "wave_delay_s": delay}
+                "climb_acceleration_m_s2": a, "wave_delay_s": delay, "altitude_cap_m": cap}
     extra = {"n_layers": int(layer.max()) + 1, "top_altitude_m": float(heights.max()),
+             "altitude_cap_m": cap,
              "n_waves": int(waves.max()) + 1, "wave_clique_bound": int(clique),
              "wave_delay_s": float(delay), "n_landing_holds": int(np.count_nonzero(hold)),
              "share_unflyable": float(flyability(pos, times=own_t)["share_unflyable"])}
     return BaselineRun("layers", launch_out, pos, own_t, flight_out, settings,
                        np.ones(n, dtype=bool), delay_s, inc, float(check["closest_m"]),
                        check["pairs"], pad_pairs_below(pos, land, 2.0 * radius),
-                       check["pair_last_s"], run_seconds, check_seconds, extra)
+                       check["pair_last_s"], run_seconds, check_seconds, extra, climb_s)
 
 
 def _inputs(positions, times, flight_s):
@@ -428,7 +449,8 @@ def _layered_paths(plan, end, heights, period, v, a, launch, layer, gap):
         out[i, k + e + w:lengths[i] + 1, :2] = dest[i, :2]
         out[i, k + e + w:lengths[i] + 1, 2] = dest[i, 2] + downs[i]
         out[i, lengths[i]:] = out[i, lengths[i]]
-    return out, period * np.arange(out.shape[1]), period * lengths.astype(float), hold
+    climb_s = period * np.array([len(u) - 1 for u in ups], dtype=float)
+    return out, period * np.arange(out.shape[1]), period * lengths.astype(float), hold, climb_s
 
 
 def _landing_holds(dest, launch, flight, layer, gap, period):

@@ -22,6 +22,13 @@ Beyond the paper. Each planner returns a
 ``climb-offsets``
     The same planner on the climb-first paths of :mod:`.climb`.
 
+Every planner takes a ground rule (``ground``, :mod:`.ground`: ``"absent"``
+by default, ``"present"`` or ``"occupied"``); under a rule where waiting
+and landed UAVs count, a swarm whose pads or destinations lie closer than
+the threshold is refused (:func:`.ground.check_pads`), DSatur's conflict
+graph also holds the pairs a waiting UAV makes conflict at equal launch,
+and its delay grows until no pair's shift is forbidden.
+
 The per-UAV planners work on the exact forbidden shifts of every pair
 (:mod:`.shifts`), widened by the tolerance and by a microsecond
 (:data:`HAIR_S`), so that a launch placed at the very end of a forbidden
@@ -95,21 +102,29 @@ def flight_paths(data):
     return swarm, paths.positions, clock, np.full(swarm.n_uavs, float(clock[-1]))
 
 
-def _settings(swarm, launch_tolerance, cap) -> dict:
-    return {"collision_radius_m": swarm.safety.collision_radius,
-            "margin_m": swarm.safety.margin,
-            "launch_tolerance_s": real(launch_tolerance, "launch_tolerance", minimum=0.0),
-            "cap_s": positive(cap, "cap")}
+def _settings(swarm, launch_tolerance, cap, rule=None) -> dict:
+    out = {"collision_radius_m": swarm.safety.collision_radius,
+           "margin_m": swarm.safety.margin,
+           "launch_tolerance_s": real(launch_tolerance, "launch_tolerance", minimum=0.0),
+           "cap_s": positive(cap, "cap")}
+    if rule is not None and rule.grounded_count:
+        out.update(rule.settings())
+    return out
 
 
-def _exact_shifts(pos, clock, flight, thr, shifts):
+def _exact_shifts(pos, clock, flight, thr, shifts, rule=None):
     """The exact forbidden shifts at the threshold (no tolerance): given, or computed."""
+    from .ground import GroundRule, check_pads
+
+    rule = GroundRule() if rule is None else rule
+    check_pads(pos, clock, flight, thr, rule)
     if shifts is None:
-        return forbidden_shifts(pos, clock, flight, thr)
+        return forbidden_shifts(pos, clock, flight, thr, ground=rule)
     if not isinstance(shifts, ForbiddenShifts) or shifts.n_uavs != pos.shape[0] or \
-            shifts.threshold != thr or shifts.launch_tolerance != 0.0:
+            shifts.threshold != thr or shifts.launch_tolerance != 0.0 or shifts.ground != rule:
         raise InputError(f"shifts must be the forbidden shifts of these {pos.shape[0]} paths at "
-                         f"threshold {thr:g} m with no tolerance")
+                         f"threshold {thr:g} m with no tolerance, under the ground rule "
+                         f"'{rule.name}'")
     return shifts
 
 
@@ -119,7 +134,8 @@ def _padded(shifts: ForbiddenShifts, tolerance: float) -> ForbiddenShifts:
 
 
 def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP_S,
-                shifts: ForbiddenShifts | None = None) -> TakeoffSchedule:
+                shifts: ForbiddenShifts | None = None, ground="absent",
+                occupied_height: float | None = None) -> TakeoffSchedule:
     """Chapter 4's DSatur batches at their smallest uniform safe delay, as launch times.
 
     Parameters
@@ -134,7 +150,10 @@ def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP
         Largest take-off makespan allowed, seconds.
     shifts : ForbiddenShifts, optional
         The exact forbidden shifts of these paths at the threshold (used only
-        with a tolerance; computed when needed and not given).
+        with a tolerance or a ground rule where grounded UAVs count; computed
+        when needed and not given).
+    ground, occupied_height
+        The ground rule (:func:`.ground.ground_rule`; default ``"absent"``).
 
     Returns
     -------
@@ -142,12 +161,18 @@ def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP
         ``settings`` adds ``delay_s`` and ``n_batches``.
     """
     from ..icdab import Batches, smallest_safe_delay
+    from .ground import ground_rule
 
+    rule = ground_rule(ground, occupied_height)
     swarm, pos, clock, flight = flight_paths(data)
-    settings = _settings(swarm, launch_tolerance, cap)
+    settings = _settings(swarm, launch_tolerance, cap, rule)
     tol, thr = settings["launch_tolerance_s"], swarm.threshold
-    exact = _exact_shifts(pos, clock, flight, thr, shifts) if tol > 0.0 else None
+    grounded = rule.grounded_count
+    exact = (_exact_shifts(pos, clock, flight, thr, shifts, rule) if tol > 0.0 or grounded
+             else None)
     groups, _ = _dsatur_groups(swarm, exact, tol)
+    if grounded:
+        groups = _batch_order(groups, exact)
     batches = Batches(tuple(np.asarray(g, dtype=np.int64) for g in groups), free_batch=False,
                       method="dsatur all", time_model="linear")
     found = smallest_safe_delay(swarm, batches, time_model="linear",
@@ -158,15 +183,41 @@ def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP
     step = float(np.diff(clock[:2])[0])
     batch = batches.batch_of(swarm.n_uavs)
     m = int(found.delay_samples)
-    if tol > 0.0:  # grow the delay until no shift is within 2T of a forbidden one
+    if tol > 0.0 or grounded:  # grow the delay until no shift is within 2T of a forbidden one
         wide = _padded(exact, tol)
         while wide.violations(batch * m * step).size:
             m += 1
-            if (len(groups) - 1) * m * step > cap:
-                raise InputError(f"no uniform delay between DSatur's {len(groups)} batches keeps "
-                                 f"launch errors of {tol:g} s safe within the {cap:g} s cap")
+            if len(groups) == 1 or (len(groups) - 1) * m * step > cap:  # no delay helps
+                what = (f"keeps launch errors of {tol:g} s safe" if not grounded else
+                        f"is safe under the '{rule.name}' ground rule")
+                raise InputError(f"no uniform delay between DSatur's {len(groups)} batches "
+                                 f"{what} within the {cap:g} s cap")
     settings.update(delay_s=m * step, n_batches=len(groups))
     return TakeoffSchedule(batch * m * step, pos, clock, flight, "dsatur", settings)
+
+
+def _batch_order(groups, exact: ForbiddenShifts) -> list:
+    """DSatur's batches in an order that respects the waiting and landed UAVs where it can.
+
+    A batch whose UAV must launch before a UAV of another passes its pad (or
+    land after one passes its destination) goes first: the batches sorted
+    topologically by those intervals without end
+    (:func:`.greedy.precedence_order` on the batches), DSatur's order kept
+    where nothing forces another.
+    """
+    from .greedy import _precedence_edges, precedence_order
+
+    batch = np.empty(exact.n_uavs, dtype=np.int64)
+    for b, members in enumerate(groups):
+        batch[np.asarray(members, dtype=np.int64)] = b
+    first, second = _precedence_edges(exact)
+    a, b = batch[first], batch[second]
+    keep = a != b
+    k = len(groups)
+    between = ForbiddenShifts(k, a[keep], b[keep], np.full(int(keep.sum()), -np.inf),
+                              np.zeros(int(keep.sum())), exact.threshold, ground=exact.ground)
+    order = precedence_order(between, np.arange(k))
+    return [groups[int(g)] for g in order]
 
 
 def _dsatur_groups(swarm, exact: ForbiddenShifts | None, tol: float):
@@ -180,23 +231,28 @@ def _dsatur_groups(swarm, exact: ForbiddenShifts | None, tol: float):
 
     report = swarm.conflicts("linear")
     graph = conflict_graph(report)
-    if tol > 0.0:
+    if exact is not None:
         graph.add_edges_from(map(tuple, exact.conflicts_near_zero(2.0 * tol).tolist()))
     return dsatur_batches(graph), report
 
 
 def plan_batch_offsets(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP_S,
-                       shifts: ForbiddenShifts | None = None) -> TakeoffSchedule:
+                       shifts: ForbiddenShifts | None = None, ground="absent",
+                       occupied_height: float | None = None) -> TakeoffSchedule:
     """DSatur's batches, each at its own earliest safe launch time, in DSatur's order.
 
-    Parameters are those of :func:`plan_dsatur`, whose batches these are.
+    Parameters are those of :func:`plan_dsatur`, whose batches these are. A
+    batch with no safe time from the first launch on goes to its latest safe
+    time before it (:func:`.greedy.batch_launches`).
     """
     from .greedy import batch_launches
+    from .ground import ground_rule
 
+    rule = ground_rule(ground, occupied_height)
     swarm, pos, clock, flight = flight_paths(data)
-    settings = _settings(swarm, launch_tolerance, cap)
+    settings = _settings(swarm, launch_tolerance, cap, rule)
     tol = settings["launch_tolerance_s"]
-    exact = _exact_shifts(pos, clock, flight, swarm.threshold, shifts)
+    exact = _exact_shifts(pos, clock, flight, swarm.threshold, shifts, rule)
     groups, _ = _dsatur_groups(swarm, exact, tol)
     launch = batch_launches(_padded(exact, tol), groups, cap)
     settings.update(n_batches=len(groups), hair_s=HAIR_S)
@@ -239,7 +295,8 @@ def cluster_order(shifts: ForbiddenShifts, n_clusters: int = 3, cluster_size: in
 def plan_launch_offsets(data, *, launch_tolerance: float = 0.0, seed=0,
                         budget: int = DEFAULT_BUDGET, cap: float = TAKEOFF_CAP_S,
                         shifts: ForbiddenShifts | None = None, planner: str = "launch-offsets",
-                        flight_s=None) -> TakeoffSchedule:
+                        flight_s=None, ground="absent",
+                        occupied_height: float | None = None) -> TakeoffSchedule:
     """One launch time per UAV: greedy earliest safe times, then squeaky-wheel reordering.
 
     Parameters
@@ -254,6 +311,8 @@ def plan_launch_offsets(data, *, launch_tolerance: float = 0.0, seed=0,
         The name recorded in the schedule.
     flight_s : array_like, optional
         Each UAV's flight duration (default: the whole clock).
+    ground, occupied_height
+        The ground rule (:func:`.ground.ground_rule`; default ``"absent"``).
 
     Returns
     -------
@@ -263,14 +322,16 @@ def plan_launch_offsets(data, *, launch_tolerance: float = 0.0, seed=0,
         reordering, before the ejection moves) and ``hair_s``.
     """
     from .greedy import squeaky_wheel
+    from .ground import ground_rule
 
+    rule = ground_rule(ground, occupied_height)
     swarm, pos, clock, flight = flight_paths(data)
-    settings = _settings(swarm, launch_tolerance, cap)
+    settings = _settings(swarm, launch_tolerance, cap, rule)
     budget = positive_int(budget, "budget", minimum=0)
     seed = positive_int(seed, "seed", minimum=0)
     if flight_s is not None:
         flight = np.asarray(flight_s, dtype=float)
-    exact = _exact_shifts(pos, clock, flight, swarm.threshold, shifts)
+    exact = _exact_shifts(pos, clock, flight, swarm.threshold, shifts, rule)
     padded = _padded(exact, settings["launch_tolerance_s"])
     result = squeaky_wheel(padded, cluster_order(padded), budget=budget, seed=seed, cap=cap)
     settings.update(seed=seed, budget=budget, order=ORDER, first_round_s=result["first_s"],
@@ -282,7 +343,8 @@ def plan_climb_offsets(data, *, launch_tolerance: float = 0.0,
                        climb_height: float | None = None,
                        join_time: float | None = None, seed=0, budget: int = DEFAULT_BUDGET,
                        cap: float = TAKEOFF_CAP_S, climb=None,
-                       shifts: ForbiddenShifts | None = None) -> TakeoffSchedule:
+                       shifts: ForbiddenShifts | None = None, ground="absent",
+                       occupied_height: float | None = None) -> TakeoffSchedule:
     """:func:`plan_launch_offsets` on the climb-first paths (:func:`.climb.climb_first_paths`).
 
     Parameters
@@ -297,11 +359,14 @@ def plan_climb_offsets(data, *, launch_tolerance: float = 0.0,
         ``join_time`` must be left out).
     shifts : ForbiddenShifts, optional
         The exact forbidden shifts of the climb-first paths at the threshold.
+    ground, occupied_height
+        The ground rule (:func:`.ground.ground_rule`; default ``"absent"``).
 
     Returns
     -------
     TakeoffSchedule
-        On the climb-first paths; ``settings`` adds the profile's parameters.
+        On the climb-first paths (their own clock, :mod:`.climb`);
+        ``settings`` adds the profile's parameters.
     """
     from .climb import climb_first_paths
 
@@ -318,7 +383,7 @@ def plan_climb_offsets(data, *, launch_tolerance: float = 0.0,
     plan = plan_launch_offsets(Swarm(climb.positions, swarm.safety, times=climb.times),
                                launch_tolerance=launch_tolerance, seed=seed, budget=budget,
                                cap=cap, planner="climb-offsets", flight_s=climb.flight_s,
-                               shifts=shifts)
+                               shifts=shifts, ground=ground, occupied_height=occupied_height)
     return TakeoffSchedule(plan.launch_s, plan.positions, plan.times, plan.flight_s,
                            plan.planner, {**plan.settings, **climb.settings()})
 
@@ -338,22 +403,53 @@ def plan_takeoff(data, planner: str = "launch-offsets", **options) -> TakeoffSch
 
 
 def summarize(schedule: TakeoffSchedule, check, bound=None, *,
-              planning_s: float | None = None) -> dict:
+              planning_s: float | None = None, in_formation_s=None) -> dict:
     """The record of ``summary.json``: makespans, bound, closest approach, settings, timings.
 
     Parameters
     ----------
     schedule : TakeoffSchedule
     check : ScheduleCheck
-        Its verification (:func:`.verify.verify_takeoff`).
+        Its verification (:func:`.verify.verify_takeoff`), as planned.
     bound : LowerBound, optional
-        The lower bound on the same paths (:func:`.bounds.lower_bound`).
+        The lower bound on the same paths (:func:`.bounds.lower_bound`): it
+        bounds pure launch delays of those fixed paths under the schedule's
+        ground rule.
     planning_s : float, optional
         Wall time of the planning, seconds.
+    in_formation_s : array_like, shape (n,), optional
+        Seconds after its launch at which each UAV is in formation (default 0).
+
+    Returns
+    -------
+    dict
+        Besides the makespans and the check (``safe_as_planned``,
+        ``closest_planned_m``: the schedule as planned, never as flown):
+
+        ``formation_s``
+            The time from the first launch until every UAV is in formation,
+            ``max(L_i + f_i) - min L``. ``f_i`` is what ``in_formation_s``
+            gives: 0 for the planners that fly the unchanged paths
+            (``dsatur``, ``batch-offsets``, ``launch-offsets``: a UAV is on
+            its path from its launch, so ``formation_s`` is the take-off
+            makespan) and for ORCA (it flies from its launch; its deviations
+            are avoidance, not a take-off phase); for ``climb-offsets`` the
+            end of each UAV's climb and take-off join (it is then on its
+            minimum-jerk path); for the altitude layers the end of each
+            UAV's climb to its layer (it is then at its cruise).
+        ``longest_flight_s``
+            The longest time a UAV is in the air, ``max F_i``.
     """
+    launch = schedule.launch_s
+    f = np.zeros(schedule.n_uavs) if in_formation_s is None else np.asarray(in_formation_s,
+                                                                             dtype=float)
     out = {"planner": schedule.planner, "n_uavs": schedule.n_uavs,
+           "ground": schedule.settings.get("ground", "absent"),
            "takeoff_makespan_s": schedule.takeoff_makespan_s,
+           "formation_s": float((launch + f).max() - launch.min()),
            "mission_makespan_s": schedule.mission_makespan_s,
+           "longest_flight_s": float(schedule.flight_s.max()),
+           "time_grid": schedule.time_grid(),
            "lower_bound_s": None if bound is None else bound.value_s,
            "ratio_to_bound": None if bound is None or bound.value_s <= 0
            else schedule.takeoff_makespan_s / bound.value_s,

@@ -2,12 +2,14 @@
 
 Beyond the paper. :func:`run_takeoff` plans a schedule with one of the
 planners, verifies it in continuous time (as planned, and under its launch
-tolerance), bounds it from below on the same paths, and, for the
-climb-first paths, also on the unchanged ones; optionally it flies the
-schedule through chapter 1's closed-loop flight model. The forbidden shifts
-of a set of paths are computed once and shared by the planner and the
-bound. Before any of that, the margin is checked against the cap on the
-take-off from the pads alone (:func:`.bounds.pad_wait_bound`).
+tolerance) and bounds it from below on the paths it flies (for the
+climb-first planner, the climb-first paths: the bound of pure launch delays
+of those fixed paths); optionally it flies the schedule through chapter 1's
+closed-loop flight model. The forbidden shifts of a set of paths are
+computed once and shared by the planner and the bound. Before any of that,
+the margin is checked against the cap on the take-off from the pads alone
+(:func:`.bounds.pad_wait_bound`), and the ground rule against the pads
+(:func:`.ground.check_pads`).
 """
 from __future__ import annotations
 
@@ -36,9 +38,7 @@ class TakeoffRun:
     schedule : TakeoffSchedule
     check : ScheduleCheck
     bound : LowerBound
-        On the schedule's own paths.
-    unchanged_bound : LowerBound
-        On the unchanged paths (the same as ``bound`` unless the paths changed).
+        On the schedule's own paths, under its ground rule.
     planning_s : float
         Forbidden shifts and planning, seconds.
     flown : dict or None
@@ -51,25 +51,29 @@ class TakeoffRun:
     schedule: TakeoffSchedule
     check: ScheduleCheck
     bound: LowerBound
-    unchanged_bound: LowerBound
     planning_s: float
     flown: dict | None = None
     climb: object = None
 
     def summary(self) -> dict:
         """The record of ``summary.json``."""
-        out = summarize(self.schedule, self.check, self.bound, planning_s=self.planning_s)
-        out["unchanged_lower_bound_s"] = self.unchanged_bound.value_s
-        out["ratio_to_unchanged_bound"] = (self.schedule.takeoff_makespan_s
-                                           / self.unchanged_bound.value_s
-                                           if self.unchanged_bound.value_s > 0 else None)
+        formation = None if self.climb is None else self.climb.join_s
+        out = summarize(self.schedule, self.check, self.bound, planning_s=self.planning_s,
+                        in_formation_s=formation)
         if self.climb is not None:
             ch = self.climb.changes()
+            fly = self.climb.flyable()
             out["climb"] = {**self.climb.settings(),
+                            "join_duration_s_median": float(ch["join_duration_s"].median()),
                             "extra_length_m_median": float(ch["extra_length_m"].median()),
                             "arrival_change_s_median": float(ch["arrival_change_s"].median()),
-                            "kept_minjerk_samples": list(self.climb.kept),
-                            "kept_length_share_median": float(ch["kept_length_share"].median())}
+                            "n_samples": int(self.climb.times.size),
+                            "kept_length_share_median": float(ch["kept_length_share"].median()),
+                            "n_unflyable": int(fly["n_unflyable"]),
+                            "unflyable_checked": "the flight model's limits at the samples; "
+                                                 "the joins keep the trackable limits, so a "
+                                                 "break lies on the kept part of the data's "
+                                                 "path"}
         if self.flown is not None:
             out["flown_closest_m"] = self.flown["closest_m"]
             out["flown_pairs_below_2r"] = self.flown["pairs_below_2r"]
@@ -92,9 +96,11 @@ def check_margin(positions, times, flight_s, threshold: float, launch_tolerance:
 
 
 def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: float = 0.0,
-                seed: int = 0, budget: int | None = None, climb_height: float | None = None,
-                join_time: float | None = None, cap: float = TAKEOFF_CAP_S,
-                fly: bool = False) -> TakeoffRun:
+                search_seed: int = 0, budget: int | None = None,
+                climb_height: float | None = None, join_time: float | None = None,
+                cap: float = TAKEOFF_CAP_S, ground="absent",
+                occupied_height: float | None = None, fly: bool = False,
+                flight_seed: int | None = None, seed: int | None = None) -> TakeoffRun:
     """Plan a take-off, verify it, bound it and (``fly``) fly it.
 
     Parameters
@@ -105,53 +111,64 @@ def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: floa
     planner : {'dsatur', 'batch-offsets', 'launch-offsets', 'climb-offsets'}
     launch_tolerance, cap
         As :func:`.planners.plan_dsatur`.
-    seed, budget
+    search_seed, budget
         Of the per-UAV planners' local search (``budget`` default: theirs).
     climb_height, join_time
         Of the climb-first profile (``climb-offsets`` only).
+    ground, occupied_height
+        The ground rule (:func:`.ground.ground_rule`; default ``"absent"``).
     fly : bool
-        Also fly the schedule through chapter 1's flight model (seeded by ``seed``).
+        Also fly the schedule through chapter 1's flight model.
+    flight_seed : int, optional
+        Seeds the flight (default: ``search_seed``).
+    seed : int, optional
+        The former name of ``search_seed`` (also the flight's, unless given).
 
     Returns
     -------
     TakeoffRun
     """
+    from .ground import check_pads, ground_rule
+
+    if seed is not None:
+        search_seed = seed
+    flight_seed = search_seed if flight_seed is None else flight_seed
     planner = choice(planner, "planner", PLANNERS)
     tol = real(launch_tolerance, "launch_tolerance", minimum=0.0)
+    rule = ground_rule(ground, occupied_height)
     if planner != "climb-offsets" and (climb_height is not None or join_time is not None):
         raise InputError("climb_height and join_time apply only to the climb-offsets planner")
     swarm, pos, clock, flight = flight_paths(data)
     radius, thr = swarm.safety.collision_radius, swarm.threshold
     check_margin(pos, clock, flight, thr, tol, cap)
-    common = dict(launch_tolerance=tol, cap=cap)
+    check_pads(pos, clock, flight, thr, rule)
+    common = dict(launch_tolerance=tol, cap=cap, ground=rule)
     local = {} if budget is None else {"budget": budget}
     started = time.perf_counter()
     climb = None
-    shifts = forbidden_shifts(pos, clock, flight, thr)
     if planner == "climb-offsets":
         from .climb import climb_first_paths
 
         climb = climb_first_paths(swarm.trajectories, **{k: v for k, v in (("height", climb_height),
                                                                ("join_time", join_time))
                                             if v is not None})
-        own = forbidden_shifts(climb.positions, climb.times, climb.flight_s, thr)
-        schedule = plan_climb_offsets(swarm, seed=seed, climb=climb, shifts=own, **common,
-                                      **local)
+        shifts = forbidden_shifts(climb.positions, climb.times, climb.flight_s, thr, ground=rule)
+        schedule = plan_climb_offsets(swarm, seed=search_seed, climb=climb, shifts=shifts,
+                                      **common, **local)
     else:
-        own = shifts
+        shifts = forbidden_shifts(pos, clock, flight, thr, ground=rule)
         fn = {"dsatur": plan_dsatur, "batch-offsets": plan_batch_offsets,
               "launch-offsets": plan_launch_offsets}[planner]
-        extra = {"seed": seed, **local} if planner == "launch-offsets" else {}
+        extra = {"seed": search_seed, **local} if planner == "launch-offsets" else {}
         schedule = fn(swarm, shifts=shifts, **common, **extra)
     planning_s = time.perf_counter() - started
     check = verify_takeoff(schedule)
     if not check.safe_within_tolerance:  # the planners avoid every forbidden shift
         i, j = check.pairs_unsafe_within_tolerance[0].tolist()
         raise RuntimeError(f"{planner} planned an unsafe schedule: UAVs {i} and {j}")
-    unchanged = lower_bound(shifts, tol)
-    bound = unchanged if own is shifts else lower_bound(own, tol)
-    flown = _fly(schedule, radius, seed) if fly else None
-    return TakeoffRun(schedule, check, bound, unchanged, planning_s, flown, climb)
+    bound = lower_bound(shifts, tol)
+    flown = _fly(schedule, radius, flight_seed) if fly else None
+    return TakeoffRun(schedule, check, bound, planning_s, flown, climb)
 
 
 def _fly(schedule: TakeoffSchedule, radius: float, seed: int) -> dict:

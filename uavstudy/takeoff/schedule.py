@@ -5,16 +5,22 @@ returns a :class:`TakeoffSchedule`. UAV ``i`` launches at ``launch_s[i]``
 and flies ``positions[i]`` on its own flight clock ``times``
 (shared by all UAVs, starting at 0), straight between samples, for
 ``flight_s[i]`` seconds: it is in the air over
-``[launch_s[i], launch_s[i] + flight_s[i]]`` and only then takes part in
-conflicts (the ``"absent"`` ground rule). After its flight its samples hold its
-landing point.
+``[launch_s[i], launch_s[i] + flight_s[i]]``. Under the ``"absent"`` ground
+rule (the default) it takes part in conflicts only then; under
+``"present"`` or ``"occupied"`` (``settings["ground"]``, :mod:`.ground`) it is
+an obstacle on its pad before and on its destination after. After its flight
+its samples hold its landing point. The flight clock is any strictly
+increasing clock from 0, shared by all UAVs: the data's samples, or a finer
+or non-uniform one (the climb-first paths, :mod:`.climb`), stated in
+``paths.npz``.
 
 On disk, in a folder of its own (:meth:`TakeoffSchedule.save`,
 :func:`read_schedule`):
 
 * ``launch.json``: ``launch_s`` and ``flight_s`` (one number per UAV, in UAV
-  order), the ground rule, threshold, collision radius, margin, launch
-  tolerance, time model and planner;
+  order), the ground rule (with ``occupied_height_m`` where grounded UAVs
+  count), threshold, collision radius, margin, launch tolerance, time model
+  and planner;
 * ``paths.npz``: the planned paths and their flight clock, in the project's
   trajectory format (:func:`uavstudy.data.load_trajectories` reads it);
 * ``summary.json``: the makespans, the lower bound, the closest approach,
@@ -105,6 +111,10 @@ class TakeoffSchedule(SummaryDisplay):
              strict_minimum=True)
         real(settings["margin_m"], "margin_m", minimum=0.0)
         real(settings["launch_tolerance_s"], "launch_tolerance_s", minimum=0.0)
+        if "ground" in settings:
+            from .ground import ground_rule
+
+            ground_rule(settings["ground"], settings.get("occupied_height_m"))
         for name, arr in (("positions", pos), ("times", times), ("launch_s", launch),
                           ("flight_s", flight)):
             arr = np.array(arr, dtype=float, order="C")
@@ -160,14 +170,37 @@ class TakeoffSchedule(SummaryDisplay):
                 ("threshold_m", self.threshold_m), ("launch_tolerance_s", self.launch_tolerance_s)]
 
     # --- files -----------------------------------------------------------------
+    @property
+    def ground(self) -> str:
+        """The ground rule (:mod:`.ground`), ``"absent"`` unless the settings say otherwise."""
+        return str(self.settings.get("ground", "absent"))
+
     def launch_record(self) -> dict:
         """The content of ``launch.json``."""
+        extra = ({"occupied_height_m": self.settings.get("occupied_height_m")}
+                 if self.ground != "absent" else {})
         return {"launch_s": self.launch_s.tolist(), "flight_s": self.flight_s.tolist(),
-                "ground": "absent", "threshold_m": self.threshold_m,
+                "ground": self.ground, **extra, "threshold_m": self.threshold_m,
                 "collision_radius_m": self.settings["collision_radius_m"],
                 "margin_m": self.settings["margin_m"],
                 "launch_tolerance_s": self.settings["launch_tolerance_s"],
                 "time_model": "linear", "planner": self.planner}
+
+    def time_grid(self) -> str:
+        """The flight clock in words: its steps (a stated time grid for ``paths.npz``).
+
+        Examples
+        --------
+        >>> p = np.zeros((1, 4, 3)); p[0, :, 2] = [0.0, 0.1, 0.2, 1.2]
+        >>> TakeoffSchedule([0.0], p, [0.0, 0.1, 0.2, 1.2], [1.2], "example").time_grid()
+        'non-uniform: steps of 0.1 and 1 s, straight flight between samples'
+        """
+        steps = np.unique(np.round(np.diff(self.times), 9))
+        if steps.size == 1:
+            return f"uniform: every {steps[0]:g} s, straight flight between samples"
+        names = [f"{x:g}" for x in steps.tolist()]
+        return (f"non-uniform: steps of {', '.join(names[:-1])} and {names[-1]} s, straight "
+                f"flight between samples")
 
     def trajectories(self, source=None):
         """The planned paths as a :class:`uavstudy.data.TrajectorySet` on the flight clock.
@@ -180,10 +213,11 @@ class TakeoffSchedule(SummaryDisplay):
 
         meta = {"generator": "takeoff schedule", "planner": self.planner,
                 "clock": "each UAV's own flight clock; launch times in launch.json",
-                "waypoints_known": False}
+                "time_grid": self.time_grid(), "waypoints_known": False}
         if source is not None and source.waypoints.shape[0] == self.n_uavs and \
                 np.array_equal(source.positions, self.positions):
-            meta = {**source.metadata, "planner": self.planner, "clock": meta["clock"]}
+            meta = {**source.metadata, "planner": self.planner, "clock": meta["clock"],
+                    "time_grid": meta["time_grid"]}
             return TrajectorySet(self.positions, self.times, source.waypoints,
                                  source.time_points, meta)
         ends = [0, self.times.size - 1]
@@ -287,10 +321,13 @@ def read_schedule(folder) -> TakeoffSchedule:
     if not isinstance(record, dict) or missing:
         raise InputError(f"{str(launch_path)!r} is not a launch file (missing "
                          f"{', '.join(missing) or 'its fields'})")
-    if record.get("ground", "absent") != "absent" or record.get("time_model", "linear") != \
-            "linear":
-        raise InputError(f"{str(launch_path)!r}: only the 'absent' ground rule and the "
-                         f"'linear' time model are defined for a take-off schedule")
+    from .ground import GROUND_RULES
+
+    if record.get("ground", "absent") not in GROUND_RULES or \
+            record.get("time_model", "linear") != "linear":
+        raise InputError(f"{str(launch_path)!r}: only the ground rules "
+                         f"{', '.join(GROUND_RULES)} and the 'linear' time model are defined "
+                         f"for a take-off schedule")
     paths = load_trajectories(existing_file(folder / PATHS_FILE, "paths file"))
     n = paths.n_uavs
     for key in ("launch_s", "flight_s"):
@@ -298,6 +335,9 @@ def read_schedule(folder) -> TakeoffSchedule:
             raise InputError(f"{key} in {str(launch_path)!r} has {len(record[key])} values, "
                              f"but {PATHS_FILE} holds {n} UAVs")
     settings = {k: record[k] for k in CORE_SETTINGS if k in record}
+    if record.get("ground", "absent") != "absent":
+        settings.update(ground=record["ground"],
+                        occupied_height_m=record.get("occupied_height_m"))
     schedule = TakeoffSchedule(record["launch_s"], paths.positions, paths.times,
                                record["flight_s"], record["planner"], settings)
     thr = record.get("threshold_m")

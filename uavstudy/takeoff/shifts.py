@@ -11,6 +11,12 @@ exactly: every pair of segments that can come closer than ``D`` in space
 shifts, in closed form (:func:`._kernel.forbidden_interval`), and the
 intervals of a pair are merged into their union.
 
+Ground rules (:mod:`.ground`): under ``"absent"`` (the default) only the
+pairs' flights count. Under ``"present"`` or ``"occupied"`` a waiting or
+landed UAV is also an obstacle, and every column a flight passes forbids a
+half-line of its pair's shifts (:func:`.ground.ground_intervals`), merged
+with the pair's intervals in the air; those intervals have an infinite end.
+
 Launch tolerance: if every UAV may launch up to ``T`` seconds early or late,
 a shift may move by up to ``2T`` either way, so each interval is widened by
 ``2T`` on both sides. A shift outside the widened intervals stays outside
@@ -36,6 +42,7 @@ import numpy as np
 
 from .._checks import InputError, choice, real
 from ._tree import PathTree
+from .ground import GroundRule, ground_intervals, ground_rule
 
 __all__ = ["ForbiddenShifts", "forbidden_shifts", "PLAN_GRID_S", "GRID_GUARD_S"]
 
@@ -70,6 +77,8 @@ class ForbiddenShifts:
     launch_tolerance : float
         Seconds by which every launch may err: each exact interval has been
         widened by twice this on both sides.
+    ground : GroundRule
+        The ground rule the intervals hold under (:mod:`.ground`).
     """
 
     n_uavs: int
@@ -79,6 +88,7 @@ class ForbiddenShifts:
     hi: np.ndarray
     threshold: float
     launch_tolerance: float = 0.0
+    ground: GroundRule = GroundRule()
 
     @property
     def n_intervals(self) -> int:
@@ -102,7 +112,7 @@ class ForbiddenShifts:
             return self
         i, j, lo, hi = _merge(self.pair_i, self.pair_j, self.lo - extra, self.hi + extra,
                               self.n_uavs)
-        return ForbiddenShifts(self.n_uavs, i, j, lo, hi, self.threshold, tol)
+        return ForbiddenShifts(self.n_uavs, i, j, lo, hi, self.threshold, tol, self.ground)
 
     def on_grid(self) -> "ForbiddenShifts":
         """The intervals rounded outward to the planners' grid (module notes).
@@ -124,7 +134,7 @@ class ForbiddenShifts:
         hi = np.ceil((self.hi + GRID_GUARD_S) * scale) / scale
         i, j, lo, hi = _merge(self.pair_i, self.pair_j, lo, hi, self.n_uavs)
         return ForbiddenShifts(self.n_uavs, i, j, lo, hi, self.threshold,
-                               self.launch_tolerance)
+                               self.launch_tolerance, self.ground)
 
     def by_uav(self):
         """The intervals seen from each UAV: ``L_u - L_v`` must avoid ``(lo, hi)``.
@@ -165,7 +175,8 @@ class ForbiddenShifts:
 
 def forbidden_shifts(positions, times, flight_s, threshold: float, *,
                      launch_tolerance: float = 0.0, uavs=None,
-                     method: str = "compiled") -> ForbiddenShifts:
+                     method: str = "compiled", ground="absent",
+                     occupied_height: float | None = None) -> ForbiddenShifts:
     """Every pair's forbidden relative launch shifts, exactly (see the module notes).
 
     Parameters
@@ -187,6 +198,9 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
         ``_tree``, compiled by numba) or ``'array'``, the numpy reference of
         the same rules (``PathTree.candidate_pairs`` and
         ``PathTree.forbidden``); the two give the same bits.
+    ground : {'absent', 'present', 'occupied'} or GroundRule
+        The ground rule (:mod:`.ground`); ``occupied_height`` the height of
+        a grounded UAV's column under ``'occupied'`` (default 1 m).
 
     Returns
     -------
@@ -208,6 +222,7 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
     n = pos.shape[0]
     thr = real(threshold, "threshold", minimum=0.0, strict_minimum=True)
     tol = real(launch_tolerance, "launch_tolerance", minimum=0.0)
+    rule = ground_rule(ground, occupied_height)
     if uavs is not None:
         sub = np.unique(np.asarray(uavs, dtype=np.int64))
         if sub.size and (sub[0] < 0 or sub[-1] >= n):
@@ -225,14 +240,18 @@ def forbidden_shifts(positions, times, flight_s, threshold: float, *,
             parts = [[x] for x in _merge(*(np.concatenate(p) for p in parts), tree.n)]
             held = parts[0][0].size
             limit = max(limit, 2 * held)  # so that the merges cost no more than the parts
+    if rule.grounded_count:  # the columns of waiting and landed UAVs
+        i, j, lo, hi = ground_intervals(pos, t, flight, thr, rule)
+        for store, arr in zip(parts, _merge(i, j, lo - 2 * tol, hi + 2 * tol, tree.n)):
+            store.append(arr)
     if uavs is not None and parts[0]:  # back to the swarm's indices
         parts[0] = [sub[np.concatenate(parts[0])]]
         parts[1] = [sub[np.concatenate(parts[1])]]
     if not parts[0]:
         empty = np.zeros(0, dtype=np.int64)
-        return ForbiddenShifts(n, empty, empty, np.zeros(0), np.zeros(0), thr, tol)
+        return ForbiddenShifts(n, empty, empty, np.zeros(0), np.zeros(0), thr, tol, rule)
     i, j, lo, hi = _merge(*(np.concatenate(p) for p in parts), n)
-    return ForbiddenShifts(n, i, j, lo, hi, thr, tol)
+    return ForbiddenShifts(n, i, j, lo, hi, thr, tol, rule)
 
 
 def _raw_intervals(tree: PathTree, thr: float, method: str):

@@ -14,6 +14,13 @@ only segments in the air within the same few seconds, close in space, are
 paired, slab by slab along the schedule's clock. So the check needs no
 quadratic memory: its cost grows with the number of close segment pairs.
 
+Ground rules (:mod:`.ground`): under ``"present"`` or ``"occupied"`` a
+waiting or landed UAV is also an obstacle, its column above its pad (or its
+destination). Every segment of a flight that comes near another UAV's column
+is cut to the part flown while that UAV waits (before its launch) or has
+landed (after its landing), and the distance of that straight piece to the
+column has a closed form (:func:`.ground.column_distance`).
+
 Launch errors: with a tolerance ``T``, every UAV may launch anywhere within
 ``T`` of its time, so a pair's shift may move by up to ``2T``. A pair is safe
 under the tolerance when none of its shifts in ``[s - 2T, s + 2T]`` is
@@ -32,9 +39,19 @@ from .._checks import real
 from .._display import SummaryDisplay
 from ._kernel import closest_at_shift, forbidden_interval
 from ._segments import air_segments, spacetime_pairs
+from .ground import column_distance, column_windows, ground_rule, ground_windows
 from .schedule import TakeoffSchedule
 
 __all__ = ["ScheduleCheck", "verify_takeoff"]
+
+_GROUND_WORDS = {
+    "absent": "each UAV in the air from its launch to its landing",
+    "present": "each UAV in the air from its launch to its landing and, while it waits or "
+               "after it lands, a point on its pad or destination",
+    "occupied": "each UAV in the air from its launch to its landing and, while it waits or "
+                "after it lands, an obstacle: the column above its pad or destination, kept "
+                "2R + margin from",
+}
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -65,6 +82,13 @@ class ScheduleCheck(SummaryDisplay):
         Pairs of segments examined by the closed form.
     seconds : float
         Wall time of the check.
+    ground : str
+        The ground rule checked (:mod:`.ground`).
+    occupied_height_m : float or None
+        The height of a grounded UAV's column (None under ``"absent"``).
+    closest_ground_m : float
+        Smallest distance of a flying UAV to a grounded UAV's column (``inf``
+        under ``"absent"``, or when none came within :attr:`reach_m`).
     """
 
     threshold_m: float
@@ -77,6 +101,9 @@ class ScheduleCheck(SummaryDisplay):
     pairs_unsafe_within_tolerance: np.ndarray
     n_segment_pairs: int
     seconds: float
+    ground: str = "absent"
+    occupied_height_m: float | None = None
+    closest_ground_m: float = np.inf
 
     @property
     def n_pairs_below_threshold(self) -> int:
@@ -95,21 +122,27 @@ class ScheduleCheck(SummaryDisplay):
 
     def summary(self) -> dict:
         """A JSON-able record of the check."""
-        return {"threshold_m": self.threshold_m, "launch_tolerance_s": self.launch_tolerance_s,
-                "closest_m": None if not np.isfinite(self.closest_m) else self.closest_m,
-                "closest_pair": list(self.closest_pair),
-                "closest_time_s": None if not np.isfinite(self.closest_time_s)
-                else self.closest_time_s,
-                "n_pairs_below_threshold": self.n_pairs_below_threshold, "safe": self.safe,
-                "n_pairs_unsafe_within_tolerance":
-                    int(self.pairs_unsafe_within_tolerance.shape[0]),
-                "safe_within_tolerance": self.safe_within_tolerance,
-                "checked": "in continuous time, straight flight between samples, each UAV in "
-                           "the air from its launch to its landing",
-                "verification_s": self.seconds}
+        out = {"threshold_m": self.threshold_m, "launch_tolerance_s": self.launch_tolerance_s,
+               "closest_planned_m": None if not np.isfinite(self.closest_m) else self.closest_m,
+               "closest_planned_pair": list(self.closest_pair),
+               "closest_planned_time_s": None if not np.isfinite(self.closest_time_s)
+               else self.closest_time_s,
+               "n_pairs_below_threshold": self.n_pairs_below_threshold,
+               "safe_as_planned": self.safe,
+               "n_pairs_unsafe_within_tolerance":
+                   int(self.pairs_unsafe_within_tolerance.shape[0]),
+               "safe_within_tolerance": self.safe_within_tolerance,
+               "checked": "as planned, in continuous time, straight flight between samples, "
+                          + _GROUND_WORDS[self.ground], "verification_s": self.seconds}
+        if self.ground != "absent":
+            out["occupied_height_m"] = self.occupied_height_m
+            out["closest_ground_m"] = (None if not np.isfinite(self.closest_ground_m)
+                                       else self.closest_ground_m)
+        return out
 
     def _display_items(self) -> list:
-        return [("safe", self.safe), ("closest_m", self.closest_m),
+        return [("safe as planned", self.safe), ("ground", self.ground),
+                ("closest_m", self.closest_m),
                 ("n_pairs_below_threshold", self.n_pairs_below_threshold),
                 ("threshold_m", self.threshold_m), ("launch_tolerance_s", self.launch_tolerance_s),
                 ("safe_within_tolerance", self.safe_within_tolerance)]
@@ -117,7 +150,8 @@ class ScheduleCheck(SummaryDisplay):
 
 def verify_takeoff(schedule: TakeoffSchedule, threshold: float | None = None,
                    launch_tolerance: float | None = None, *,
-                   reach: float | None = None) -> ScheduleCheck:
+                   reach: float | None = None, ground=None,
+                   occupied_height: float | None = None) -> ScheduleCheck:
     """Check a take-off schedule in continuous time, exactly (see the module notes).
 
     Parameters
@@ -130,6 +164,9 @@ def verify_takeoff(schedule: TakeoffSchedule, threshold: float | None = None,
     reach : float, optional
         Examine every pair closer than this, metres (default ``1.5 x
         threshold``), so that the closest approach is exact below it.
+    ground, occupied_height : optional
+        The ground rule to check (default: the schedule's,
+        ``settings["ground"]``, and its ``occupied_height_m``).
 
     Returns
     -------
@@ -179,6 +216,17 @@ def verify_takeoff(schedule: TakeoffSchedule, threshold: float | None = None,
             lo, hi, okf = forbidden_interval(*args, thr)
             bad = okf & (lo < shift + 2.0 * tol) & (hi > shift - 2.0 * tol)
             unsafe.append(i[bad] * n + j[bad])
+    if ground is None:
+        rule = ground_rule(schedule.settings.get("ground", "absent"),
+                           schedule.settings.get("occupied_height_m"))
+    else:
+        rule = ground_rule(ground, occupied_height)
+    closest_ground = np.inf
+    if rule.grounded_count:
+        g_below, g_unsafe, closest_ground, count = _grounded(schedule, thr, tol, reach, rule)
+        below.append(g_below)
+        unsafe.append(g_unsafe)
+        examined += count
     pairs_below = _pairs(below, n)
     pairs_tol = _pairs(unsafe + below, n) if tol > 0.0 else pairs_below
     closest = float(np.sqrt(best[0])) if best[1] >= 0 and best[0] < reach * reach else np.inf
@@ -187,7 +235,46 @@ def verify_takeoff(schedule: TakeoffSchedule, threshold: float | None = None,
         closest_pair=(best[1], best[2]) if np.isfinite(closest) else (-1, -1),
         closest_time_s=best[3] if np.isfinite(closest) else np.nan,
         pairs_below=pairs_below, pairs_unsafe_within_tolerance=pairs_tol,
-        n_segment_pairs=examined, seconds=time.perf_counter() - started)
+        n_segment_pairs=examined, seconds=time.perf_counter() - started, ground=rule.name,
+        occupied_height_m=rule.height_m, closest_ground_m=closest_ground)
+
+
+def _grounded(schedule: TakeoffSchedule, thr: float, tol: float, reach: float, rule):
+    """Flights against the columns of waiting and landed UAVs (module notes).
+
+    Returns the pair keys below the threshold, those unsafe within the
+    tolerance, the closest distance (``inf``: none within reach) and the
+    segment-column pairs examined.
+    """
+    n = schedule.n_uavs
+    launch, flight = schedule.launch_s, schedule.flight_s
+    w = ground_windows(schedule.positions, schedule.times, flight, reach, rule)
+    seg, e = w["segments"], w["segment"]
+    i, j, kind = w["flyer"], w["other"], w["kind"]
+    foot = w["columns"][w["column"]]
+    s = launch[j] - launch[i]
+    start, d = seg.start[e], seg.duration[e]
+    p0, p1 = seg.p0[e], seg.p1[e]
+    # the part of the segment flown while the other UAV is on the ground, in its own time
+    cut = np.where(kind == 0, s - start, s + flight[j] - start)
+    u0 = np.where(kind == 0, 0.0, np.clip(cut, 0.0, d))
+    u1 = np.where(kind == 0, np.clip(cut, 0.0, d), d)
+    valid = np.where(kind == 0, cut > 0.0, cut < d)
+    frac = np.where(d > 0, 1.0 / np.where(d > 0, d, 1.0), 0.0)
+    a = p0 + (u0 * frac)[:, None] * (p1 - p0)
+    b = p0 + (u1 * frac)[:, None] * (p1 - p0)
+    dist = np.where(valid, column_distance(a, b, foot, rule.height_m), np.inf)
+    key = np.minimum(i, j) * n + np.maximum(i, j)
+    below = key[dist < thr]
+    unsafe = np.zeros(0, dtype=np.int64)
+    if tol > 0.0:
+        vel = (p1 - p0) * frac[:, None]
+        lo, hi, ok = column_windows(start, d, p0, vel, foot, rule.height_m, thr)
+        bad = ok & (lo < hi) & np.where(kind == 0, lo < s + 2.0 * tol,
+                                        hi > s + flight[j] - 2.0 * tol)
+        unsafe = key[bad]
+    closest = float(dist.min()) if dist.size and dist.min() < reach else np.inf
+    return below, unsafe, closest, int(e.size)
 
 
 def _pairs(keys: list, n: int) -> np.ndarray:
