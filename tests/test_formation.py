@@ -73,3 +73,10 @@ def test_the_climb_first_formation_is_when_the_last_uav_is_on_its_path(swarm):
     assert summary["ratio_to_bound"] >= 1.0 and "unchanged_lower_bound_s" not in summary
     lo = run_takeoff(Swarm(swarm, SafetyParams()), "launch-offsets", budget=5).summary()
     assert lo["formation_s"] == lo["takeoff_makespan_s"]  # on its path from its launch
+
+
+def test_the_bounds_horizon_without_a_schedule_is_the_planners_cap():
+    from uavstudy.takeoff import TAKEOFF_CAP_S
+    from uavstudy.takeoff.bounds import NO_SCHEDULE_HORIZON_S
+
+    assert NO_SCHEDULE_HORIZON_S == TAKEOFF_CAP_S

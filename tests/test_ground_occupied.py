@@ -14,7 +14,8 @@ from cli_runner import run_cli
 from uavstudy._checks import InputError
 from uavstudy.data import generate_swarm
 from uavstudy.icdab import SafetyParams, Swarm
-from uavstudy.takeoff import (TakeoffSchedule, forbidden_shifts, plan_batch_offsets,
+from uavstudy.takeoff import (TakeoffSchedule, cluster_optimum, forbidden_shifts,
+                              plan_batch_offsets,
                               plan_dsatur, plan_launch_offsets, verify_takeoff)
 from uavstudy.takeoff.ground import (column_distance, column_windows, ground_intervals,
                                      ground_rule)
@@ -187,3 +188,28 @@ def test_the_command_line_plans_under_occupied_and_says_so(laid_out, tmp_path, c
     code, _, err = run_cli(capsys, "takeoff", "--data", data, "--planner", "dsatur",
                            "--occupied-height", "0.5", "--out-dir", tmp_path / "other")
     assert code == 2 and "--ground occupied" in err and err.count("\n") == 1
+
+
+def test_two_uavs_that_fly_low_over_each_others_pads_have_no_schedule_under_occupied():
+    """Face to face, low: each must launch before the other reaches its pad, and their
+    paths cross at every shift that allows; under 'absent' they just take turns."""
+    t = np.arange(0.0, 21.0)
+    p = np.zeros((2, t.size, 3))
+    p[0, :, 0] = 0.4 * t
+    p[1, :, 0] = 2.0 - 0.4 * t
+    p[:, :, 1] = [[0.0], [0.3]]
+    p[:, :, 2] = 0.05 * t
+    p[:, -1, 2] = 0.0
+    flight = np.array([20.0, 20.0])
+    occupied = forbidden_shifts(p, t, flight, THR, ground="occupied")
+    assert occupied.on_grid().blocked_pairs().tolist() == [[0, 1]]
+    for s in np.linspace(-30, 30, 61):  # the brute force agrees: every shift conflicts
+        assert _conflict_brute(p, t, flight, s, ground_rule("occupied"))
+    assert forbidden_shifts(p, t, flight, THR).blocked_pairs().size == 0
+    best = cluster_optimum(occupied, [0, 1])  # no schedule at all: every one is longer
+    assert best["infeasible_within_horizon"] and best["bound_s"] == best["horizon_s"] == 3600.0
+    sched = TakeoffSchedule(np.zeros(2), p, t, flight, "example")
+    with pytest.raises(InputError, match="no safe launch shift at all") as err:
+        plan_launch_offsets(sched.trajectories(), ground="occupied", budget=2)
+    assert "\n" not in str(err.value)
+    assert plan_launch_offsets(sched.trajectories(), budget=2).takeoff_makespan_s > 0

@@ -68,6 +68,9 @@ __all__ = [
 ]
 
 _EXACT_UP_TO = 14
+#: The horizon of a cluster's programme when no schedule of it is known: the planners' cap
+#: on the take-off (:data:`.planners.TAKEOFF_CAP_S`; a test checks that they agree).
+NO_SCHEDULE_HORIZON_S = 3600.0
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -277,9 +280,13 @@ def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.
     -------
     dict
         ``uavs``, ``size``, ``bound_s`` (the dual bound, rounded down by the
-        solver's tolerance), ``optimal``, ``optimum_s`` and ``launch_s`` (the
-        best schedule found, in the order of ``uavs``; None if none),
-        ``horizon_s``, ``binaries`` and ``seconds``.
+        solver's tolerance), ``optimal``, ``infeasible_within_horizon``,
+        ``optimum_s`` and ``launch_s`` (the best schedule found, in the order
+        of ``uavs``; None if none), ``horizon_s``, ``binaries`` and
+        ``seconds``. The horizon is the makespan of a schedule the greedy
+        search finds, or, where it finds none (a ground rule's intervals
+        without end), the cap on the take-off; a programme with no schedule
+        within the horizon bounds every schedule by the horizon itself.
     """
     from scipy.optimize import Bounds, LinearConstraint, milp
     from scipy.sparse import coo_matrix
@@ -289,7 +296,10 @@ def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.
     started = time.perf_counter()
     sub = _sub_shifts(shifts, uavs)
     k = len(uavs)
-    horizon = float(squeaky_wheel(sub, budget=20, seed=0)["launch_s"].max())
+    try:
+        horizon = float(squeaky_wheel(sub, budget=20, seed=0)["launch_s"].max())
+    except InputError:  # no schedule found (a ground rule's intervals without end): the cap
+        horizon = NO_SCHEDULE_HORIZON_S
     rows, cols, vals, lo_b, hi_b = [], [], [], [], []
     n_var = k + 1  # the launches, then the makespan z
 
@@ -332,9 +342,11 @@ def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.
     dual = res.get("mip_dual_bound")
     if dual is None or not np.isfinite(dual):
         dual = res.fun if res.status == 0 else 0.0
-    bound = max(float(dual) - 1e-6 * (1.0 + horizon), 0.0)
+    infeasible = res.status == 2  # no schedule within the horizon: every one is longer
+    bound = horizon if infeasible else max(float(dual) - 1e-6 * (1.0 + horizon), 0.0)
     return {"uavs": [int(u) for u in uavs], "size": k, "bound_s": bound,
-            "optimal": bool(res.status == 0), "optimum_s": None if res.fun is None
+            "optimal": bool(res.status == 0), "infeasible_within_horizon": bool(infeasible),
+            "optimum_s": None if res.fun is None
             else float(res.fun), "launch_s": None if res.x is None
             else [float(x) for x in res.x[:k]], "horizon_s": horizon,
             "binaries": int(n_var - k - 1), "seconds": time.perf_counter() - started}

@@ -129,8 +129,25 @@ def _exact_shifts(pos, clock, flight, thr, shifts, rule=None):
 
 
 def _padded(shifts: ForbiddenShifts, tolerance: float) -> ForbiddenShifts:
-    """The shifts the planners avoid: widened by ``2 T`` plus :data:`HAIR_S`, on the grid."""
-    return shifts.widened(tolerance + 0.5 * HAIR_S).on_grid()
+    """The shifts the planners avoid: widened by ``2 T`` plus :data:`HAIR_S`, on the grid.
+
+    Under a ground rule where grounded UAVs count, a pair with no safe shift
+    left (:meth:`.ForbiddenShifts.blocked_pairs`) is refused with one line: no
+    schedule of these paths exists.
+    """
+    out = shifts.widened(tolerance + 0.5 * HAIR_S).on_grid()
+    if shifts.ground.grounded_count:
+        blocked = out.blocked_pairs()
+        if blocked.size:
+            a, b = blocked[0].tolist()
+            rule = shifts.ground
+            raise InputError(
+                f"under the '{rule.name}' ground rule {len(blocked)} pairs have no safe launch "
+                f"shift at all (UAVs {a} and {b}: each must launch before the other reaches "
+                f"its pad, or land after the other passes its destination): no schedule of "
+                f"these paths exists; climb above the columns first (climb-offsets with a "
+                f"climb height of at least {rule.height_m + shifts.threshold:g} m)")
+    return out
 
 
 def plan_dsatur(data, *, launch_tolerance: float = 0.0, cap: float = TAKEOFF_CAP_S,
@@ -224,14 +241,15 @@ def _dsatur_groups(swarm, exact: ForbiddenShifts | None, tol: float):
     """Chapter 4's DSatur batches, and the swarm's conflicts in continuous time.
 
     The conflict graph is chapter 4's (:func:`uavstudy.icdab.conflict_graph`
-    of the swarm's conflicts at its threshold); with a tolerance it also holds
-    the pairs that conflict at some shift within ``2T`` of 0.
+    of the swarm's conflicts at its threshold); with a tolerance, or a ground
+    rule where grounded UAVs count, it also holds the pairs that conflict at
+    some shift within ``2T`` of 0.
     """
     from ..icdab import conflict_graph, dsatur_batches
 
     report = swarm.conflicts("linear")
     graph = conflict_graph(report)
-    if exact is not None:
+    if exact is not None and (tol > 0.0 or exact.ground.grounded_count):
         graph.add_edges_from(map(tuple, exact.conflicts_near_zero(2.0 * tol).tolist()))
     return dsatur_batches(graph), report
 

@@ -166,6 +166,26 @@ class ForbiddenShifts:
         key = np.unique(self.pair_i[bad] * self.n_uavs + self.pair_j[bad])
         return np.column_stack([key // self.n_uavs, key % self.n_uavs])
 
+    def blocked_pairs(self) -> np.ndarray:
+        """Pairs with no safe shift at all: one interval covers every shift, shape (p, 2).
+
+        Only a ground rule's intervals without end can do that (:mod:`.ground`):
+        such a pair makes every schedule of these paths unsafe. (The intervals
+        of a pair are merged, so two that overlap are one; ends that only touch
+        leave one shift, which the planners' widened intervals cover: ask the
+        planners' shifts, :meth:`on_grid`, for those.)
+
+        Examples
+        --------
+        >>> f = ForbiddenShifts(3, np.array([0, 1]), np.array([1, 2]),
+        ...                     np.array([-np.inf, 1.0]), np.array([np.inf, np.inf]), 1.0)
+        >>> f.blocked_pairs().tolist()
+        [[0, 1]]
+        """
+        whole = np.isneginf(self.lo) & np.isposinf(self.hi)
+        key = np.unique(self.pair_i[whole] * self.n_uavs + self.pair_j[whole])
+        return np.column_stack([key // self.n_uavs, key % self.n_uavs]).astype(np.int64)
+
     def conflicts_near_zero(self, width: float = 0.0) -> np.ndarray:
         """Pairs that conflict at some shift within ``width`` of 0 (at 0 when ``width = 0``)."""
         bad = (self.lo < width) & (self.hi > -width)
