@@ -55,7 +55,7 @@ def test_a_baseline_writes_the_three_files_and_the_checker_agrees(small, tmp_pat
     check = takeoff_checker.check(out_dir)
     assert len(check["pairs_below"]) == summary["n_pairs_below_threshold"]
     assert summary["safe_as_planned"] == (check["pairs_below"] == [])
-    assert check["closest_m"] == pytest.approx(summary["closest_m"], abs=1e-9)
+    assert check["closest_m"] == pytest.approx(summary["closest_planned_m"], abs=1e-9)
     assert summary["lower_bound_s"] is None  # the paths changed: no bound of ours applies
     assert summary["baseline"]["n_reached"] <= 30
     assert json.loads((out_dir / "summary.json").read_text()) == \

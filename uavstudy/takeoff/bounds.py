@@ -31,6 +31,16 @@ Proof of the bound, in three steps.
    the bound is the same on every machine), and its dual bound is used.
 3. The largest of these bounds holds, for every safe schedule of these paths.
 
+What it bounds: pure launch delays of fixed paths -- every schedule that
+flies exactly these paths, each shifted by its launch time, under the ground
+rule of the shifts (``"absent"`` in the take-off chapters: a waiting or
+landed UAV is not there; under ``"present"`` or ``"occupied"`` the shifts
+hold the grounded UAVs too, and the bound holds for those schedules). A
+planner that changes the paths is not bounded by the bound of the old ones:
+the climb-first planner has its own, the bound of launch delays of the
+climb-first paths (:func:`lower_bound` on their shifts), and its ratio to
+that bound is the one to read.
+
 The programme's bound is rounded down by ``1e-6 (1 + H)`` seconds, the slack
 of the solver's feasibility tolerances.
 """
@@ -58,6 +68,9 @@ __all__ = [
 ]
 
 _EXACT_UP_TO = 14
+#: The horizon of a cluster's programme when no schedule of it is known: the planners' cap
+#: on the take-off (:data:`.planners.TAKEOFF_CAP_S`; a test checks that they agree).
+NO_SCHEDULE_HORIZON_S = 3600.0
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -169,6 +182,10 @@ def lower_bound(shifts: ForbiddenShifts, launch_tolerance: float = 0.0, *,
                 time_limit: float = 60.0) -> LowerBound:
     """The clique ordering bound, tightened by an exact MILP on the densest clusters.
 
+    A bound on pure launch delays of the fixed paths whose shifts are given,
+    under their ground rule (module notes): for the climb-first paths, the
+    climb-first planner's own bound.
+
     Parameters
     ----------
     shifts : ForbiddenShifts
@@ -264,7 +281,7 @@ def _sub_shifts(shifts: ForbiddenShifts, uavs: list) -> ForbiddenShifts:
     keep = (index[shifts.pair_i] >= 0) & (index[shifts.pair_j] >= 0)
     return ForbiddenShifts(len(uavs), index[shifts.pair_i[keep]], index[shifts.pair_j[keep]],
                            shifts.lo[keep], shifts.hi[keep], shifts.threshold,
-                           shifts.launch_tolerance)
+                           shifts.launch_tolerance, shifts.ground)
 
 
 def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.0,
@@ -275,9 +292,13 @@ def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.
     -------
     dict
         ``uavs``, ``size``, ``bound_s`` (the dual bound, rounded down by the
-        solver's tolerance), ``optimal``, ``optimum_s`` and ``launch_s`` (the
-        best schedule found, in the order of ``uavs``; None if none),
-        ``horizon_s``, ``binaries`` and ``seconds``.
+        solver's tolerance), ``optimal``, ``infeasible_within_horizon``,
+        ``optimum_s`` and ``launch_s`` (the best schedule found, in the order
+        of ``uavs``; None if none), ``horizon_s``, ``binaries`` and
+        ``seconds``. The horizon is the makespan of a schedule the greedy
+        search finds, or, where it finds none (a ground rule's intervals
+        without end), the cap on the take-off; a programme with no schedule
+        within the horizon bounds every schedule by the horizon itself.
     """
     from scipy.optimize import Bounds, LinearConstraint, milp
     from scipy.sparse import coo_matrix
@@ -287,7 +308,10 @@ def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.
     started = time.perf_counter()
     sub = _sub_shifts(shifts, uavs)
     k = len(uavs)
-    horizon = float(squeaky_wheel(sub, budget=20, seed=0)["launch_s"].max())
+    try:
+        horizon = float(squeaky_wheel(sub, budget=20, seed=0)["launch_s"].max())
+    except InputError:  # no schedule found (a ground rule's intervals without end): the cap
+        horizon = NO_SCHEDULE_HORIZON_S
     rows, cols, vals, lo_b, hi_b = [], [], [], [], []
     n_var = k + 1  # the launches, then the makespan z
 
@@ -330,9 +354,11 @@ def cluster_optimum(shifts: ForbiddenShifts, uavs: list, time_limit: float = 60.
     dual = res.get("mip_dual_bound")
     if dual is None or not np.isfinite(dual):
         dual = res.fun if res.status == 0 else 0.0
-    bound = max(float(dual) - 1e-6 * (1.0 + horizon), 0.0)
+    infeasible = res.status == 2  # no schedule within the horizon: every one is longer
+    bound = horizon if infeasible else max(float(dual) - 1e-6 * (1.0 + horizon), 0.0)
     return {"uavs": [int(u) for u in uavs], "size": k, "bound_s": bound,
-            "optimal": bool(res.status == 0), "optimum_s": None if res.fun is None
+            "optimal": bool(res.status == 0), "infeasible_within_horizon": bool(infeasible),
+            "optimum_s": None if res.fun is None
             else float(res.fun), "launch_s": None if res.x is None
             else [float(x) for x in res.x[:k]], "horizon_s": horizon,
             "binaries": int(n_var - k - 1), "seconds": time.perf_counter() - started}
