@@ -131,7 +131,7 @@ class TrajectorySet:
         -------
         Path
             The file written (elsewhere than ``path`` only under a read-only
-            record, :mod:`uavstudy._io`).
+            record, ``uavstudy._io``).
         """
         path = Path(path)
         fmt = choice(format or path.suffix.lstrip(".").lower(), "format", FORMATS)
