@@ -8,6 +8,12 @@ a PNG drawn by matplotlib and written into the page itself (a ``data:`` image), 
 build needs no network and no graphviz. ``.. uavstudy-modules::`` tables every module of
 the package by layer: where each concept lives, with the first line of its docstring and
 its length.
+
+Both describe the package the build imports, so the contract is read from that package's
+own source tree (the ``pyproject.toml`` beside it), not from the book's folder: a rerun
+folder or the student edition's source is a copy of the pages, not of the package, and a
+contract read from elsewhere than the graph could disagree with it. Only a package
+installed without its source tree (a wheel) falls back on the book folder's file.
 """
 from __future__ import annotations
 
@@ -19,15 +25,52 @@ from pathlib import Path
 from docutils import nodes
 from sphinx.util.docutils import SphinxDirective
 
-ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = "uavstudy"
 
 
-def contract_layers(root: Path = ROOT) -> list:
-    """The layers of the ``layers`` contract, top first: each a list of (name, optional)."""
+class ContractNotFound(Exception):
+    """No ``pyproject.toml`` of the package, beside it or in the book's folder."""
+
+
+def _project_file(folder: Path):
+    """``folder/pyproject.toml`` and its configuration, if it is the package's project."""
     import tomllib
 
-    config = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))
+    path = folder / "pyproject.toml"
+    if not path.is_file():
+        return None
+    config = tomllib.loads(path.read_text(encoding="utf-8"))
+    if config.get("project", {}).get("name") != PACKAGE:
+        return None
+    return path, config
+
+
+def contract_source(srcdir=None) -> tuple:
+    """The ``pyproject.toml`` that holds the package's contracts, and its configuration.
+
+    The file beside the package the build imports (its source tree, as an editable install
+    or a checkout has it); else ``srcdir``'s, the book's folder.
+    """
+    import importlib.util
+
+    spec = importlib.util.find_spec(PACKAGE)
+    tried = []
+    if spec is not None and spec.origin:
+        tried.append(Path(spec.origin).resolve().parents[1])
+    if srcdir is not None:
+        tried.append(Path(srcdir))
+    for folder in tried:
+        found = _project_file(folder)
+        if found is not None:
+            return found
+    raise ContractNotFound(
+        f"no pyproject.toml of {PACKAGE} in {' or '.join(map(str, tried))}; the architecture "
+        f"page reads the package's import contract from its source tree (pip install -e .)")
+
+
+def contract_layers(srcdir=None) -> list:
+    """The layers of the ``layers`` contract, top first: each a list of (name, optional)."""
+    _, config = contract_source(srcdir)
     contract = next(c for c in config["tool"]["importlinter"]["contracts"] if c["id"] == "layers")
     out = []
     for layer in contract["layers"]:
@@ -124,8 +167,12 @@ class Layers(SphinxDirective):
     has_content = True
 
     def run(self):
+        try:
+            layers = contract_layers(self.env.srcdir)
+        except ContractNotFound as exc:
+            self.state.document.reporter.warning(f"uavstudy-layers: {exc}", line=self.lineno)
+            return []
         names, edges = package_edges()
-        layers = contract_layers()
         upward = _upward(layers, edges)
         if upward:
             self.state.document.reporter.warning(
@@ -159,8 +206,13 @@ class Modules(SphinxDirective):
         import importlib
         import pkgutil
 
+        try:
+            layers = contract_layers(self.env.srcdir)
+        except ContractNotFound as exc:
+            self.state.document.reporter.warning(f"uavstudy-modules: {exc}", line=self.lineno)
+            return []
         rows = []
-        for layer in contract_layers():
+        for layer in layers:
             for name, optional in layer:
                 if name == "__main__":  # importing it would run the command line
                     continue

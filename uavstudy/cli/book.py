@@ -64,9 +64,9 @@ def _reproduce(args) -> int:
     if args.no_build:
         return 0
     folder = done[0].parents[1]  # the study, or the rerun folder the notebooks ran in
-    # A rerun's book is built without -W: a reader's rerun should give a book, not fail on
-    # a cross-reference warning (the record's book is checked strictly in CI).
-    build_book(root=folder, strict=folder == root)
+    # A rerun's book is built as strictly as the record's (-W -n): a warning there is a
+    # chapter that does not hold for the new parameters, which the reader should see.
+    build_book(root=folder)
     return 0
 
 
