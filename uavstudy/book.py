@@ -287,6 +287,24 @@ def _outside_paths(declared: dict, root: Path) -> dict:
     return fixed
 
 
+def _copy_book(root: Path, dest: Path) -> None:
+    """Copy the book's pages, configuration, ``data/`` and rerun record into ``dest`` (not its
+    notebooks, nor the package: the book documents the package that is installed)."""
+    dest.mkdir(parents=True, exist_ok=True)
+    if (root / RERUN_FILE).is_file():  # a rerun's student edition keeps its banner
+        shutil.copy2(root / RERUN_FILE, dest / RERUN_FILE)
+    if (root / "data").is_dir():
+        shutil.copytree(root / "data", dest / "data", dirs_exist_ok=True,
+                        ignore=shutil.ignore_patterns(".*"))
+    ignore = shutil.ignore_patterns("__pycache__", ".*")
+    for name in BOOK_FILES:
+        source = root / name
+        if source.is_dir():
+            shutil.copytree(source, dest / name, ignore=ignore, dirs_exist_ok=True)
+        elif source.is_file():
+            shutil.copy2(source, dest / name)
+
+
 def _prepare_rerun_folder(root: Path, out_dir: Path, log) -> dict:
     """Create the rerun folder (a copy of the book) or reopen one; return its rerun record."""
     own = [root / name for name in ("notebooks", "data", "book")]
@@ -302,15 +320,7 @@ def _prepare_rerun_folder(root: Path, out_dir: Path, log) -> dict:
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
     for nb in chapter_notebooks(root):
         shutil.copy2(nb, out_dir / "notebooks" / nb.name)
-    if (root / "data").is_dir():
-        shutil.copytree(root / "data", out_dir / "data", dirs_exist_ok=True)
-    ignore = shutil.ignore_patterns("__pycache__", ".*")
-    for name in BOOK_FILES:
-        source = root / name
-        if source.is_dir():
-            shutil.copytree(source, out_dir / name, ignore=ignore, dirs_exist_ok=True)
-        elif source.is_file():
-            shutil.copy2(source, out_dir / name)
+    _copy_book(root, out_dir)
     log(f"rerun into {out_dir} (the committed notebooks are left as they are)")
     return {"schema_version": 1, "record": {"folder": str(root), **git_state(root)},
             "chapters": {}}
@@ -472,8 +482,11 @@ def build_book(root=None, strict: bool = True, *, student: bool = False, pdf: bo
     strict : bool
         Warnings are errors, and references are checked (``-W -n --keep-going``).
     student : bool
-        The student edition: the solutions are left out (sphinx-exercise's
-        ``hide_solutions``), into ``_build/student/html``.
+        The student edition, into ``_build/student``: the HTML (``html/``) and the
+        notebooks to hand out (``notebooks/``, with the ``data/`` they read). It is built
+        from a copy of the book without solutions and instructor notes
+        (:mod:`uavstudy.edition` says which cells and passages those are), so that no
+        file of it (pages, downloads, search index) holds one.
     pdf : bool
         A PDF with Jupyter Book's LaTeX builder, into ``_build/latex``; needs
         a TeX installation (Debian: the packages of ``TEX_PACKAGES``).
@@ -501,20 +514,34 @@ def build_book(root=None, strict: bool = True, *, student: bool = False, pdf: bo
         log(f"PDF built: {found[0]}")
         return found[0]
     if student:
-        outdir = root / "_build" / "student" / "html"
-        overrides = {"hide_solutions": True}
-    else:
-        outdir = root / "_build" / "html"
-        overrides = {}
-    args = json.dumps({"source": str(root), "outdir": str(outdir), "builder": "html",
+        from .edition import EDITION_FOLDER, hand_out, strip_book
+
+        edition, work = root / EDITION_FOLDER, root / "_build" / ".student"
+        shutil.rmtree(work, ignore_errors=True)  # a new edition, built whole, from scratch
+        try:
+            _copy_book(root, work / "source")
+            strip_book(work / "source", chapter_notebooks(root))
+            _html_build(work / "source", work / "edition" / "html", {"hide_solutions": True},
+                        strict, root)
+            log(f"student edition built: {edition / 'html' / 'index.html'}; notebooks to "
+                f"hand out: {hand_out(work / 'source', work / 'edition', edition)}")
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        return edition / "html" / "index.html"
+    index = _html_build(root, root / "_build" / "html", {}, strict, root)
+    log(f"book built: {index}")
+    return index
+
+
+def _html_build(source: Path, outdir: Path, overrides: dict, strict: bool, cwd: Path) -> Path:
+    """The HTML build of ``source`` into ``outdir``, in a process of its own."""
+    args = json.dumps({"source": str(source), "outdir": str(outdir), "builder": "html",
                        "overrides": overrides, "strict": strict})
-    done = subprocess.run([sys.executable, "-m", "uavstudy.book", args], cwd=root)
+    done = subprocess.run([sys.executable, "-m", "uavstudy.book", args], cwd=cwd)
     if done.returncode != 0:
         raise InputError(f"the book build failed (exit {done.returncode}); "
                          "see the messages above")
-    index = outdir / "index.html"
-    log(f"book built: {index}")
-    return index
+    return outdir / "index.html"
 
 
 # --- the findings record -----------------------------------------------------------------

@@ -103,8 +103,8 @@ def _rows(layers, present):
 
 
 # where a lone box of a row sits, so that long arrows do not run through the boxes between
-_X = {"cli": 0.5, "__main__": 0.5, "book": 0.3, "reproduction": 0.62, "studies": 0.4,
-      "takeoff": 0.8, "sweep": 0.56, "data": 0.35}
+_X = {"cli": 0.5, "__main__": 0.5, "book": 0.3, "edition": 0.14, "reproduction": 0.62,
+      "studies": 0.4, "takeoff": 0.8, "sweep": 0.56, "data": 0.35}
 
 
 def draw(layers, present, edges) -> bytes:

@@ -9,7 +9,10 @@ What the book needs beyond Jupyter Book 1 and its extensions:
   edition. In the student edition (sphinx-exercise's ``hide_solutions``) the
   gated solutions (``solution-start`` ... ``solution-end`` around executed
   code cells) are removed with everything between their two markers:
-  sphinx-exercise 1.2 drops only the opening marker there.
+  sphinx-exercise 1.2 drops only the opening marker there; so are the
+  instructor sections. ``uavstudy book --student`` builds from sources that
+  hold neither (:mod:`uavstudy.edition`); this is the second guard, for the
+  pages.
 * **A rerun's banner.** A book built in a rerun folder (``rerun.json`` beside
   its ``_config.yml``, written by ``uavstudy reproduce``) carries, on every
   page, a banner naming the parameters that differ from the record.
@@ -28,6 +31,10 @@ For chapter authors, in a notebook's Markdown cells:
 * a solution that runs: a Markdown cell ``{solution-start} ex-name``, then
   ordinary code cells (executed by papermill, checked by nbval), then a
   Markdown cell ``{solution-end}``;
+* notes for instructors only, in a page or a chapter: a section labelled
+  ``(instructor-...)=`` (``(instructor-notes)=`` right above ``## Instructor
+  notes``), left out of the student edition down to the next heading of its
+  level;
 * the findings box (the introduction): ``{findings} ../data/results/findings.json``,
   a record written by :func:`uavstudy.book.write_findings`.
 """
@@ -112,6 +119,28 @@ class RemoveHiddenSolutions(SphinxTransform):
                 continue
             for child in parent.children[start:end + 1]:
                 parent.remove(child)
+
+
+class RemoveInstructorSections(SphinxTransform):
+    """In the student edition, remove every section labelled ``instructor-...``, with its
+    labels, before the labels and the contents are collected."""
+
+    default_priority = 300  # after docutils moves a label onto its section (260)
+
+    def apply(self, **kwargs) -> None:
+        if not self.config.hide_solutions:
+            return
+        from uavstudy.edition import INSTRUCTOR_LABEL
+
+        for section in list(self.document.findall(nodes.section)):
+            if section.parent is None or not any(
+                    name.startswith(INSTRUCTOR_LABEL) for name in section["names"]):
+                continue
+            for inner in section.findall(nodes.section):
+                for name in inner["names"]:
+                    self.document.nameids.pop(name, None)
+                    self.document.nametypes.pop(name, None)
+            section.parent.remove(section)
 
 
 def fold_solutions(app, doctree, docname) -> None:
@@ -572,6 +601,7 @@ def setup(app):
     app.add_node(hidden_solution_marker)
     app.add_directive("solution-start", _solution_start_directive(), override=True)
     app.add_transform(RemoveHiddenSolutions)
+    app.add_transform(RemoveInstructorSections)
     app.connect("doctree-resolved", fold_solutions)
     app.connect("html-page-context", drop_thebe_scripts)
     app.connect("config-inited", add_rerun_banner)
