@@ -45,6 +45,15 @@ INTRO = """\
 
 ```{findings} ../data/results/findings.json
 ```
+
+(instructor-tips)=
+## Tips for instructors
+
+INSTRUCTOR_TIP_TEXT.
+
+## For everyone
+
+EVERYONE_TEXT.
 """
 RECORD_PAGE = """\
 # The record
@@ -325,10 +334,16 @@ def tiny_book(tmp_path_factory):
     reproduce(root=root, log=_quiet)
     teacher = build_book(root=root, log=_quiet).parent
     student = build_book(root=root, student=True, log=_quiet).parent
+    # the same edition built from the book itself, as `jupyter-book build` would
+    from uavstudy.book import _html_build
+
+    in_place = _html_build(root, root / "_build" / "in-place" / "html", {"hide_solutions": True},
+                           True, root).parent
     rerun = root / "reruns" / "r1"
     reproduce(params={"x": 21}, out_dir=rerun, root=root, log=_quiet)
     rerun_html = build_book(root=rerun, strict=False, log=_quiet).parent
-    return {"root": root, "teacher": teacher, "student": student, "rerun": rerun_html}
+    return {"root": root, "teacher": teacher, "student": student, "rerun": rerun_html,
+            "in_place": in_place}
 
 
 def _page(html_dir, name):
@@ -349,6 +364,33 @@ def test_solutions_are_folded_for_teachers_and_absent_for_students(tiny_book):
         assert gone not in student
     assert "What is twice 21?" in student and "AFTER_THE_SOLUTION" in student
     assert "Student edition" in student and "Student edition" not in teacher
+
+
+@pytest.mark.slow
+def test_instructor_sections_and_solutions_are_left_out_of_every_student_file(tiny_book):
+    intro = _page(tiny_book["teacher"], "book/intro.html")
+    assert "INSTRUCTOR_TIP_TEXT" in intro and "EVERYONE_TEXT" in intro
+    for edition in (tiny_book["student"], tiny_book["in_place"]):
+        intro = _page(edition, "book/intro.html")
+        assert "INSTRUCTOR_TIP_TEXT" not in intro and "Tips for instructors" not in intro
+        assert "EVERYONE_TEXT" in intro
+        assert "SOLUTION_OUTPUT" not in _page(edition, "notebooks/01_tiny.html")
+    # the downloads of a build from the book itself still hold them; the student edition's
+    # sources are stripped before the build
+    sources = tiny_book["in_place"] / "_sources"
+    assert "INSTRUCTOR_TIP_TEXT" in (sources / "book" / "intro.md").read_text()
+    assert "SOLUTION_OUTPUT" in (sources / "notebooks" / "01_tiny.ipynb").read_text()
+    files = [p for p in tiny_book["student"].parent.rglob("*") if p.is_file()]
+    assert any(p.suffix == ".ipynb" for p in files)
+    for path in files:
+        data = path.read_bytes()
+        assert b"INSTRUCTOR_TIP_TEXT" not in data and b"SOLUTION_OUTPUT" not in data, path
+        assert b"THE_SOLUTION_TEXT" not in data, path
+    handout = nbformat.read(tiny_book["student"].parent / "notebooks" / "01_tiny.ipynb",
+                            as_version=4)
+    assert [c.source for c in handout.cells][-2:] == [
+        "```{exercise} Double it\n:label: ex-double\n\nWhat is twice 21?\n```",
+        "AFTER_THE_SOLUTION."]
 
 
 @pytest.mark.slow
