@@ -177,6 +177,7 @@ def found_runs(folder: Path, items) -> dict:
             wanted.setdefault(run, []).append(k)
     images = {hashlib.sha256(image).hexdigest(): k for k, item in enumerate(items)
               for image in item["images"]}
+    firsts = {run.split(" ", 1)[0] for run in wanted}
     found = {k: set() for k in range(len(items))}
     for path in sorted(p for p in folder.rglob("*") if p.is_file()):
         digest = hashlib.sha256(path.read_bytes()).hexdigest()
@@ -187,6 +188,8 @@ def found_runs(folder: Path, items) -> dict:
             continue
         words = _file_words(path)
         for i in range(len(words) - N + 1):
+            if words[i] not in firsts:
+                continue
             run = " ".join(words[i:i + N])
             for k in wanted.get(run, ()):
                 found[k].add(f"{run!r} in {path.relative_to(folder)}")
@@ -236,14 +239,14 @@ def test_the_search_index_holds_no_word_only_solutions_use(sources, student, htm
     import snowballstemmer
 
     stem = snowballstemmer.stemmer("porter").stemWord
-    allowed = {stem(w) for w in _words("\n".join(sources["allowed"]))}
+    allowed = {stem(w) for w in set(_words("\n".join(sources["allowed"])))}
     own = {stem(w) for item in sources["solutions"] + sources["notes"]
-           for w in _words(item["text"]) if len(w) > 3 and not w.isdigit()} - allowed
+           for w in set(_words(item["text"])) if len(w) > 3 and not w.isdigit()} - allowed
 
     def terms(folder):
         text = (folder / "searchindex.js").read_text(encoding="utf-8")
         index = json.loads(text[text.index("(") + 1:text.rindex(")")])
-        return set(index["terms"]) | {stem(w) for t in index["alltitles"] for w in _words(t)}
+        return set(index["terms"]) | {stem(w) for t in index["alltitles"] for w in set(_words(t))}
 
     assert len(own) >= 10
     assert len(own & terms(html_dir)) >= 0.9 * len(own)
