@@ -35,7 +35,8 @@ def register(sub) -> None:
                        description="Build the Jupyter Book (execution off: the stored outputs "
                                    "are the record) with warnings as errors, into _build/html.")
     b.add_argument("--student", action="store_true",
-                   help="the student edition, without the solutions, into _build/student/html")
+                   help="the student edition, without solutions or instructor notes, into "
+                        "_build/student: html/ and the notebooks to hand out (notebooks/)")
     b.add_argument("--pdf", action="store_true",
                    help="a PDF with Jupyter Book's LaTeX builder (needs TeX), into _build/latex")
     b.set_defaults(func=_book)
