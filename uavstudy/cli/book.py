@@ -35,7 +35,8 @@ def register(sub) -> None:
                        description="Build the Jupyter Book (execution off: the stored outputs "
                                    "are the record) with warnings as errors, into _build/html.")
     b.add_argument("--student", action="store_true",
-                   help="the student edition, without the solutions, into _build/student/html")
+                   help="the student edition, without solutions or instructor notes, into "
+                        "_build/student: html/ and the notebooks to hand out (notebooks/)")
     b.add_argument("--pdf", action="store_true",
                    help="a PDF with Jupyter Book's LaTeX builder (needs TeX), into _build/latex")
     b.set_defaults(func=_book)
@@ -64,9 +65,9 @@ def _reproduce(args) -> int:
     if args.no_build:
         return 0
     folder = done[0].parents[1]  # the study, or the rerun folder the notebooks ran in
-    # A rerun's book is built without -W: a reader's rerun should give a book, not fail on
-    # a cross-reference warning (the record's book is checked strictly in CI).
-    build_book(root=folder, strict=folder == root)
+    # A rerun's book is built as strictly as the record's (-W -n): a warning there is a
+    # chapter that does not hold for the new parameters, which the reader should see.
+    build_book(root=folder)
     return 0
 
 
