@@ -34,6 +34,7 @@ OTHER_SENSE = {
     # a multirotor aircraft, or chapter 1's flight model: not MATLAB's guidance model
     "04_icdab_safe_radius": {"multirotor"},
     "06_safe_as_flown": {"multirotor"},
+    "10_nonlinear_prediction": {"multirotor"},
 }
 
 ROLE = re.compile(r"\{term\}`([^`]*)`")
