@@ -97,8 +97,12 @@ def _run(params: dict, seeds, store, workers: int):
 
 def search_passing_margin(planner: str, envelope: str, pads: str, *, store=None,
                           workers: int = 2, collision_radius: float = 0.5,
-                          n_uavs: int = 500, log=print) -> list:
+                          n_uavs: int = 500, confirm_draws: int | None = None,
+                          log=print) -> list:
     """Search and confirm one planner's passing margin (the module notes).
+
+    ``confirm_draws`` replaces :data:`CONFIRM_DRAWS` for every planner (a
+    smaller confirmation, stated with the record that uses it).
 
     Returns
     -------
@@ -128,8 +132,9 @@ def search_passing_margin(planner: str, envelope: str, pads: str, *, store=None,
         i += 1
     while i < len(steps):  # the confirmation
         m = steps[i]
-        flown, passed = _run({**base, "margin": m, "n_draws": CONFIRM_DRAWS[planner]},
-                             CONFIRM_SWARMS, store, workers)
+        draws = CONFIRM_DRAWS[planner] if confirm_draws is None else int(confirm_draws)
+        flown, passed = _run({**base, "margin": m, "n_draws": draws}, CONFIRM_SWARMS, store,
+                             workers)
         rows += flown
         log(f"{planner} {envelope} {pads}: margin {m:.2f} m "
             f"{'confirmed' if passed else 'fails the confirmation'}")
@@ -141,7 +146,8 @@ def search_passing_margin(planner: str, envelope: str, pads: str, *, store=None,
 
 
 def acceptance_grid(planners: Iterable[str] = PLANNERS, envelopes: Iterable[str] = ENVELOPES,
-                    pads: Iterable[str] = PADS, *, store=None, workers: int = 2, log=print):
+                    pads: Iterable[str] = PADS, *, store=None, workers: int = 2,
+                    confirm_draws: int | None = None, log=print):
     """The record: every planner's search and confirmation, as tidy rows.
 
     Where a margin was flown twice for a swarm (in the search and again in the
@@ -157,7 +163,8 @@ def acceptance_grid(planners: Iterable[str] = PLANNERS, envelopes: Iterable[str]
         for env in envelopes:
             for planner in planners:
                 rows += search_passing_margin(planner, env, layout, store=store,
-                                              workers=workers, log=log)
+                                              workers=workers, confirm_draws=confirm_draws,
+                                              log=log)
     table = pd.DataFrame(rows)
     keys = ["planner", "envelope", "pads", "margin", "seed"]
     table = table.sort_values("n_draws", kind="stable").drop_duplicates(keys, keep="last")
@@ -178,9 +185,12 @@ def main(argv=None) -> int:
     p.add_argument("--envelopes", nargs="+", default=list(ENVELOPES))
     p.add_argument("--planners", nargs="+", default=list(PLANNERS))
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--confirm-draws", type=int, default=None,
+                   help="draws per swarm of every confirmation (default: 50 for the "
+                        "per-UAV and climb-first planners, 10 for the others)")
     args = p.parse_args(argv)
     table = acceptance_grid(args.planners, args.envelopes, args.pads, store=args.store,
-                            workers=args.workers)
+                            workers=args.workers, confirm_draws=args.confirm_draws)
     write_text_atomic(args.out, table.to_csv(index=False, lineterminator="\n"))
     print(f"wrote {args.out}: {len(table)} rows")
     return 0
