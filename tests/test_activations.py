@@ -7,7 +7,7 @@ import pytest
 
 from uavstudy import InputError
 from uavstudy.paper import ACTIVATION_HYPERPARAMETERS
-from uavstudy.prediction.activations import (ACTIVATIONS, ADAPTOSWELLIGAUSS_VARIANTS,
+from uavstudy.prediction.activations import (ADAPTOSWELLIGAUSS_VARIANTS,
                                              PAPER_ACTIVATIONS, AdaptoSwelliGauss,
                                              ContinuousAdaptoSwelliGauss, ElliottGauss, Maxout,
                                              Swish, activation_names, get_activation)
@@ -33,7 +33,6 @@ def _away_from_kinks(x, name, act):
 def test_registry_lists_the_paper_eight_first_then_the_variants_and_parts():
     assert PAPER_ACTIVATIONS == ("sigmoid", "tanh", "relu", "leaky_relu", "swish", "maxout",
                                  "elliott", "adaptoswelligauss")
-    assert ACTIVATIONS is PAPER_ACTIVATIONS  # the old name, kept for old scripts
     # names registered by other tests may follow the built-in ones
     assert activation_names()[:len(BUILT_IN)] == BUILT_IN
     assert set(ADAPTOSWELLIGAUSS_VARIANTS) <= set(activation_names())

@@ -297,17 +297,6 @@ def test_a_folder_that_is_no_rerun_folder_is_refused(tmp_path):
     assert sorted(p.name for p in (tmp_path / "busy").iterdir()) == ["x"]
 
 
-def test_the_out_alias_still_works(tmp_path):
-    from uavstudy.cli import build_parser
-
-    args = build_parser().parse_args(["reproduce", "--out", "somewhere"])
-    assert args.out_dir == "somewhere"
-    _tiny_study(tmp_path)
-    with pytest.warns(DeprecationWarning, match="out_dir"), \
-            pytest.raises(InputError, match="declares parameter"):
-        reproduce(params={"nope": 1}, out=tmp_path / "r", root=tmp_path)
-
-
 # --- the findings record -----------------------------------------------------------------
 
 def test_write_findings_checks_its_input(tmp_path):

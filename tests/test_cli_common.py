@@ -8,7 +8,7 @@ import pytest
 from uavstudy import InputError
 from uavstudy._checks import as_rng, seed_list
 from uavstudy.cli import Parser
-from uavstudy.cli._common import add_alias, emit_json, seeds_arg
+from uavstudy.cli._common import emit_json, seeds_arg
 
 
 @pytest.mark.parametrize("text, expected", [("0:5", [0, 1, 2, 3, 4]), ("3,7", [3, 7]), ("4", [4]),
@@ -35,20 +35,6 @@ def test_as_rng_accepts_int_generator_and_none():
         as_rng("seed")
     with pytest.raises(InputError, match=">= 0"):
         as_rng(-1)
-
-
-def test_alias_stores_like_the_new_flag_and_says_it_is_deprecated(capsys):
-    p = Parser(prog="t")
-    p.add_argument("--out-dir", dest="out_dir")
-    add_alias(p, "--save", "--out-dir", dest="out_dir")
-    assert p.parse_args(["--save", "d"]).out_dir == "d"
-    assert capsys.readouterr().err == "uavstudy: --save is deprecated; use --out-dir\n"
-    assert p.parse_args(["--out-dir", "e"]).out_dir == "e"
-    assert capsys.readouterr().err == ""
-    assert "--save" not in p.format_help()
-    with pytest.raises(SystemExit) as info:
-        p.parse_args(["--seeds", "x"]) if False else Parser(prog="t").parse_args(["--x"])
-    assert info.value.code == 2
 
 
 def test_seeds_arg_is_one_line_for_argparse():

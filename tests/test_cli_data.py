@@ -48,15 +48,12 @@ def test_info_text_and_json(tmp_path, capsys):
                                                    swarm.positions[..., 0].max()])
 
 
-def test_info_path_is_a_deprecated_alias_of_data(tmp_path, capsys):
+def test_info_takes_its_file_as_data(tmp_path, capsys):
     path = generate_swarm(4, seed=1).save(tmp_path / "s.npz")
-    code, js, err = run(["info", str(path), "--json"], capsys)
+    code, _, err = run(["info", str(path), "--json"], capsys)  # a bare path is not its spelling
+    assert code == 2 and "required: --data" in err and err.count("\n") == 1
+    code, js, err = run(["info", "--data", str(path), "--json"], capsys)
     assert code == 0 and json.loads(js)["n_uavs"] == 4
-    assert err == "uavstudy: info PATH is deprecated; use info --data PATH\n"
-    code, _, err = run(["info", str(path), "--data", str(path)], capsys)
-    assert code == 2 and "give the file once" in err and err.count("\n") == 1
-    code, _, err = run(["info"], capsys)
-    assert code == 2 and "--data is required" in err and err.count("\n") == 1
 
 
 def test_info_reads_the_authors_file(authors_path, capsys):

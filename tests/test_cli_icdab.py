@@ -126,13 +126,6 @@ def test_the_paper_reading_is_checked_at_the_samples(capsys, data_file):
                                                                  rec["detection_linear"]["pairs"]))
 
 
-def test_save_is_a_deprecated_alias_of_out_dir(capsys, tmp_path, data_file):
-    code, out, err = _run(capsys, "icdab", "--data", data_file, "--save", tmp_path, "--json",
-                          "--no-verify")
-    assert code == 0 and err == "uavstudy: --save is deprecated; use --out-dir\n"
-    assert (tmp_path / "batches.json").is_file()
-
-
 def test_standard_mode_reports_no_convergence(capsys, data_file):
     code, out, _ = _run(capsys, "icdab", "--data", data_file, "--mode", "standard",
                         "--budget", "100", "--json", "--no-verify")
@@ -257,7 +250,6 @@ def test_help_lists_every_option(capsys):
                  "--out-dir", "--json", "--threshold", "--k", "--padding", "--direction",
                  "--alignment", "--ground", "--budget", "--time-model", "--airborne-only"):
         assert flag in out
-    assert "--save" not in out  # the old spelling works but is not advertised
     with pytest.raises(SystemExit):
         main(["sweep-safe-distance", "--help"])
     out = capsys.readouterr().out

@@ -89,10 +89,8 @@ def test_compare_writes_the_table(capsys, data_files, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["results.csv"]  # no temporary left behind
 
 
-@pytest.mark.parametrize("seeds, expected, warned", [("0:2", [0, 1], False), ("3,7", [3, 7], False),
-                                                     ("2", [0, 1], True)])
-def test_compare_seeds_range_list_or_the_old_count(capsys, data_files, tmp_path, seeds, expected,
-                                                   warned):
+@pytest.mark.parametrize("seeds, expected", [("0:2", [0, 1]), ("3,7", [3, 7])])
+def test_compare_seeds_range_or_list(capsys, data_files, tmp_path, seeds, expected):
     out_csv = tmp_path / "r.csv"
     code, out, err = _run(capsys, ["compare", "--data", str(data_files["npz"]), "--seeds", seeds,
                                    "--axes", "x", "--activations", "tanh", "--hidden", "2",
@@ -100,10 +98,7 @@ def test_compare_seeds_range_list_or_the_old_count(capsys, data_files, tmp_path,
     assert code == 0
     assert sorted(pd.read_csv(out_csv)["seed"].unique()) == expected
     assert json.loads(out)["seeds"] == expected
-    if warned:  # one deprecation line: a bare integer keeps its old meaning, a count
-        assert err == "uavstudy: --seeds 2 (a count) is deprecated; use --seeds 0:2\n"
-    else:
-        assert err == ""
+    assert err == ""
 
 
 def test_train_out_keeps_the_network(capsys, data_files, tmp_path):
@@ -122,12 +117,6 @@ def test_train_out_keeps_the_network(capsys, data_files, tmp_path):
     np.testing.assert_array_equal(net.predict(x), run.network.predict(x))
     te = run.split[2]
     assert rec["test_mse_m2"] == regression_metrics(t[te], net.predict(x[te]))["mse"]
-    # the old spelling --save still works, with one deprecation line
-    code, _, err = _run(capsys, ["train", "--data", str(data_files["npz"]), "--axis", "x",
-                                 "--activation", "swish", "--hidden", "3", "--epochs", "6",
-                                 "--seed", "2", "--save", str(tmp_path / "old.npz"), "--json"])
-    assert code == 0 and err == "uavstudy: --save is deprecated; use --out\n"
-    assert (tmp_path / "old.npz").read_bytes() == net_file.read_bytes()
 
 
 def test_the_python_entry_points_take_an_instance(capsys, data_files, tmp_path):

@@ -40,10 +40,6 @@ WRITERS = {
         lambda tmp: tmp / "net.npz",
         lambda data, target: ["train", "--data", data, *SMALL_TRAIN, "--activation", "tanh",
                               "--out", target]),
-    "train --save": (
-        lambda tmp: tmp / "net.npz",
-        lambda data, target: ["train", "--data", data, *SMALL_TRAIN, "--activation", "tanh",
-                              "--save", target]),
     "compare --out": (
         lambda tmp: tmp / "table.csv",
         lambda data, target: ["compare", "--data", data, "--axes", "z", "--activations",
@@ -52,9 +48,6 @@ WRITERS = {
     "icdab --out-dir": (
         lambda tmp: tmp / "run",
         lambda data, target: ["icdab", "--data", data, "--no-verify", "--out-dir", target]),
-    "icdab --save": (
-        lambda tmp: tmp / "run",
-        lambda data, target: ["icdab", "--data", data, "--no-verify", "--save", target]),
     "sweep-safe-distance --out": (
         lambda tmp: tmp / "table9.csv",
         lambda data, target: ["sweep-safe-distance", "--data", data, "--values", "0.5",
@@ -81,8 +74,7 @@ def test_every_writer_refuses_an_existing_target_and_leaves_it_as_it_was(
     before = _snapshot(target)
     code, out, err = _run(capsys, command(data, target))
     assert code == 2, err
-    lines = [line for line in err.splitlines() if "is deprecated" not in line]  # --save's
-    assert out == "" and len(lines) == 1 and "--force" in lines[0], err
+    assert out == "" and err.count("\n") == 1 and "--force" in err, err
     assert _snapshot(target) == before  # byte for byte
     assert sorted(p.name for p in tmp_path.iterdir()) == [target.name]  # nothing else left
     code, out, err = _run(capsys, [*command(data, target), "--force"])

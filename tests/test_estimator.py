@@ -54,7 +54,7 @@ def test_params_follow_the_conventions():
     params = model.get_params()
     assert params == {"hidden": 4, "activation": "swish", "epochs": 20, "random_state": 3,
                       "validation_fraction": 0.15, "max_fail": 6, "min_grad": 1e-7,
-                      "fit_scaling": "train", "rng": "deprecated"}
+                      "fit_scaling": "train"}
     assert model.set_params(hidden=6) is model and model.hidden == 6
     copy = clone(model)
     assert copy.get_params() == model.get_params() and copy is not model

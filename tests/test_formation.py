@@ -82,19 +82,14 @@ def test_the_bounds_horizon_without_a_schedule_is_the_planners_cap():
     assert NO_SCHEDULE_HORIZON_S == TAKEOFF_CAP_S
 
 
-def test_the_search_seed_is_its_own_flag_and_seed_its_former_name(swarm, tmp_path, capsys):
+def test_the_search_seed_is_its_own_flag(swarm, tmp_path, capsys):
     data = tmp_path / "s.npz"
     swarm.save(data)
-    runs = {}
-    for name, flag in (("new", "--search-seed"), ("old", "--seed")):
-        code, _, err = run_cli(capsys, "takeoff", "--data", data, "--planner", "launch-offsets",
-                               "--budget", "5", flag, "7", "--out-dir", tmp_path / name)
-        assert code == 0
-        runs[name] = (tmp_path / name / "launch.json").read_bytes(), err
-    assert runs["new"][0] == runs["old"][0] and runs["new"][1] == ""
-    assert "--seed is deprecated; use takeoff --search-seed" in runs["old"][1]
+    code, _, err = run_cli(capsys, "takeoff", "--data", data, "--planner", "launch-offsets",
+                           "--budget", "5", "--search-seed", "7", "--out-dir", tmp_path / "new")
+    assert code == 0 and err == ""
     summary = json.loads((tmp_path / "new" / "summary.json").read_text())
     assert summary["settings"]["seed"] == 7
     code, _, err = run_cli(capsys, "takeoff", "--data", data, "--planner", "launch-offsets",
-                           "--seed", "1", "--search-seed", "2", "--out-dir", tmp_path / "x")
-    assert code == 2 and "once" in err and err.count("\n") == 1
+                           "--seed", "1", "--out-dir", tmp_path / "x")
+    assert code == 2 and "unrecognized arguments: --seed" in err and err.count("\n") == 1

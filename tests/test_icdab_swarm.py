@@ -155,9 +155,8 @@ def test_bad_swarm_input_is_one_line():
         Swarm(np.zeros((2, 3)))
     with pytest.raises(InputError, match="positions must be an array of shape"):
         Swarm(np.zeros((2, 3, 3))).with_positions(np.zeros((2, 4, 3)))
-    with pytest.raises(InputError, match="safety parameters and the clock are the Swarm's"):
-        with pytest.warns(DeprecationWarning):
-            run_icdab(Swarm(np.zeros((2, 3, 3))), 0.5, 0.5)
+    with pytest.raises(TypeError):  # the safety parameters are the Swarm's, not arguments
+        run_icdab(Swarm(np.zeros((2, 3, 3))), 0.5, 0.5)
 
 
 def test_the_paper_constants_are_written_once():

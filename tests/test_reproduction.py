@@ -60,9 +60,6 @@ def test_mses_below_the_training_resolution_are_read_as_it():
     from uavstudy.reproduction import TRAINING_RESOLUTION_M2, best_of
 
     assert TRAINING_RESOLUTION_M2 == 1e-12
-    with pytest.warns(DeprecationWarning, match="TRAINING_RESOLUTION_M2"):
-        from uavstudy.reproduction import ROUNDING_FLOOR_M2  # the old name, one release
-    assert ROUNDING_FLOOR_M2 == TRAINING_RESOLUTION_M2
     # ours at rounding level, the paper's above the floor: compared as 1e-12
     v = value_verdict(5e-12, [1e-26, 3e-20, 2e-18, 4e-22, 1e-25], "mse")
     assert v["median"] == 1e-12 and v["verdict"] == "not reproduced"  # outside [1e-12, 1e-12]
@@ -200,14 +197,6 @@ def test_verdict_table_and_file(tmp_path):
     with pytest.raises(InputError, match="lacks column"):
         write_verdicts(table.drop(columns="rule"), tmp_path / "x.csv")
     assert not (tmp_path / "x.csv").exists()
-
-
-def test_the_old_names_of_the_second_reading_warn_for_one_release():
-    c = _claim(1, "not reproduced")
-    with pytest.warns(DeprecationWarning, match="second_verdict"):
-        assert c.alternative_verdict == "not reproduced"
-    with pytest.warns(DeprecationWarning, match="second_reading"):
-        assert c.alternative_reading == "-"
 
 
 def test_claims_are_checked():

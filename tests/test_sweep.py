@@ -622,12 +622,12 @@ def test_cli_writes_the_store_and_prints_the_table_without_one(tmp_path, capsys)
                                       "threshold", "max_delay", "delay_s", "takeoff_makespan_s",
                                       "mission_makespan_s", "safe", "error"]),
                                   check_dtype=False)
-    # the deprecated spelling still works, and the rerun reuses every cell
+    # the rerun reuses every cell
     code = main(["sweep", "icdab", "--seeds", "0:2", "--grid", "safe_distance=0.5,2.3",
-                 "--grid", "n_uavs=40", "--grid", "verify=false", "--out", str(out), "--json"])
+                 "--grid", "n_uavs=40", "--grid", "verify=false", "--out-dir", str(out),
+                 "--json"])
     captured = capsys.readouterr()
-    assert code == 0 and json.loads(captured.out)["reused"] == 4
-    assert captured.err.strip() == "uavstudy: --out is deprecated; use --out-dir"
+    assert code == 0 and json.loads(captured.out)["reused"] == 4 and captured.err == ""
     # without a folder nothing is written and the table goes to standard output
     code = main(["sweep", "icdab", "--seeds", "0:2", "--grid", "n_uavs=40", "--grid",
                  "verify=false", "--workers", "1"])

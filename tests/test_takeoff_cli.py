@@ -190,7 +190,7 @@ def test_fly_writes_one_draw_of_the_air_that_anyone_can_recount(small, tmp_path,
         np.testing.assert_allclose(np.diff(z["times"]), 0.02, atol=1e-9)  # every 50 Hz step
     # the flight's seed is its own: another search seed plans otherwise, flies the same air
     code, out, _ = _run(capsys, "--data", small, "--planner", "dsatur", "--out-dir",
-                        tmp_path / "d", "--fly", "--seed", "9", "--json")
+                        tmp_path / "d", "--fly", "--search-seed", "9", "--json")
     assert code == 0 and json.loads(out)["flown_one_draw"]["flight_seed"] == 0
 
 

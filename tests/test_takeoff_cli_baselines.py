@@ -120,7 +120,7 @@ def test_orca_at_another_schedules_launch_times(small, tmp_path, capsys):
 def test_orca_gives_the_same_bytes_for_the_same_parameters(small, tmp_path, capsys):
     for name in ("a", "b"):
         assert _run(capsys, "--data", small, "--planner", "orca", "--out-dir",
-                    tmp_path / name, "--seed", "2")[0] == 0
+                    tmp_path / name, "--search-seed", "2")[0] == 0
     for file in ("launch.json", "paths.npz"):
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes()
 

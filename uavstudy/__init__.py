@@ -32,7 +32,6 @@ _EXPORTS = {
     "minimum_jerk_trajectory": "uavstudy.data",
     "sample_waypoints": "uavstudy.data",
     # chapters 2-3: prediction
-    "ACTIVATIONS": "uavstudy.prediction",  # the paper's eight, the older name of PAPER_ACTIVATIONS
     "Activation": "uavstudy.prediction",
     "FitnetRegressor": "uavstudy.prediction",
     "Network": "uavstudy.prediction",
@@ -70,12 +69,6 @@ _EXPORTS = {
     "verify_schedule": "uavstudy.icdab",
 }
 
-# names kept for one release: old name -> (module, new name)
-_DEPRECATED = {
-    # the prediction grid, renamed so that run_grid means the grid runner (uavstudy.sweep)
-    "run_grid": ("uavstudy.studies", "compare_activations"),
-}
-
 # subpackages and modules reachable as attributes, imported on first use
 _SUBMODULES = ("data", "icdab", "prediction", "studies", "sweep", "paper", "reproduction",
                "book", "cli")
@@ -92,12 +85,6 @@ def __getattr__(name: str) -> Any:
         value = getattr(importlib.import_module(_EXPORTS[name]), name)
     elif name in _SUBMODULES:
         value = importlib.import_module(f"uavstudy.{name}")
-    elif name in _DEPRECATED:
-        from ._compat import warn_renamed
-
-        module, new = _DEPRECATED[name]
-        warn_renamed(f"uavstudy.{name}", f"{module}.{new}")
-        return getattr(importlib.import_module(module), new)  # not cached: it warns each time
     else:
         raise AttributeError(f"module 'uavstudy' has no attribute {name!r}")
     globals()[name] = value  # resolved once

@@ -29,7 +29,6 @@ from ._checks import InputError, as_rng, positive_int, real
 __all__ = [
     "LINEAR_FLOOR_M2",
     "RANGE_PERCENTILES",
-    "ROUNDING_FLOOR_M2",
     "TRAINING_RESOLUTION_M2",
     "decades",
     "observed_range",
@@ -45,10 +44,6 @@ __all__ = [
 #: below it a result varies from one machine's floating-point library to another's, so it is
 #: shown as "< 1e-12" and compared as "at most 1e-12".
 TRAINING_RESOLUTION_M2 = 1e-12
-
-#: The old name of :data:`TRAINING_RESOLUTION_M2` ("rounding floor" named the wrong thing);
-#: kept for one release (the public names that re-export it warn).
-ROUNDING_FLOOR_M2 = TRAINING_RESOLUTION_M2
 
 #: The linear least-squares map on ``minjerk`` data fits to rounding level of the positions
 #: themselves, far below any network: it is stated as below this (m^2).

@@ -326,8 +326,8 @@ def _prepare_rerun_folder(root: Path, out_dir: Path, log) -> dict:
             "chapters": {}}
 
 
-def reproduce(params: dict | None = None, out_dir=None, only=None, root=None, log=print,
-              *, out=None) -> list[Path]:
+def reproduce(params: dict | None = None, out_dir=None, only=None, root=None,
+              log=print) -> list[Path]:
     """Execute the chapter notebooks in order with papermill.
 
     Parameters
@@ -351,20 +351,12 @@ def reproduce(params: dict | None = None, out_dir=None, only=None, root=None, lo
         The study's folder (default: found from the current directory).
     log : callable
         Progress messages.
-    out : path, optional
-        Deprecated name of ``out_dir``.
 
     Returns
     -------
     list of Path
         The executed notebooks.
     """
-    if out is not None:
-        import warnings
-
-        warnings.warn("reproduce(out=...) is deprecated; use out_dir=", DeprecationWarning,
-                      stacklevel=2)
-        out_dir = out if out_dir is None else out_dir
     pm = _require("papermill")
     root = Path(root).resolve() if root else project_root()
     notebooks = select_chapters(chapter_notebooks(root), only)

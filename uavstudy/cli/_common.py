@@ -3,8 +3,7 @@
 The dialect: ``--data PATH`` is a command's input; ``--out FILE`` a file it
 writes; ``--out-dir DIR`` a folder it writes into; ``--seeds`` a range
 (``0:5``) or a list (``3,7``); ``--json`` one object on standard output with a
-``schema_version``. Older spellings stay as aliases that print one
-deprecation line (:func:`add_alias`).
+``schema_version``.
 
 No command replaces a file without being asked: every writer refuses an
 existing target with one line (exit status 2), before any work, and leaves it
@@ -76,29 +75,6 @@ def show_progress(args) -> bool:
     if getattr(args, "json", False) or getattr(args, "progress", True) is False:
         return False
     return sys.stderr.isatty()
-
-
-def deprecation(old: str, new: str) -> None:
-    """Print the one deprecation line of an old spelling."""
-    print(f"uavstudy: {old} is deprecated; use {new}", file=sys.stderr)
-
-
-class _Alias(argparse.Action):
-    """Stores like the new flag, and says once that the old spelling is deprecated."""
-
-    def __init__(self, option_strings, dest, new_flag: str = "", **kwargs):
-        self.new_flag = new_flag
-        super().__init__(option_strings, dest, **kwargs)
-
-    def __call__(self, parser, namespace, values, option_string=None):
-        deprecation(option_string, self.new_flag)
-        setattr(namespace, self.dest, values)
-
-
-def add_alias(parser: argparse.ArgumentParser, old: str, new: str, dest: str, **kwargs) -> None:
-    """Accept ``old`` as a deprecated spelling of ``new`` (same ``dest``), hidden from --help."""
-    parser.add_argument(old, dest=dest, action=_Alias, new_flag=new, default=argparse.SUPPRESS,
-                        help=argparse.SUPPRESS, **kwargs)
 
 
 def int_arg(text: str) -> int:

@@ -1,7 +1,6 @@
 """``uavstudy reproduce`` and ``uavstudy book``: run the notebooks, build the book."""
 from __future__ import annotations
 
-from ._common import add_alias
 
 
 def register(sub) -> None:
@@ -20,7 +19,6 @@ def register(sub) -> None:
     p.add_argument("--out-dir", default=None, metavar="DIR",
                    help="rerun folder: new, empty, or an earlier rerun's (reused); "
                         "default with --param: reruns/<timestamp>")
-    add_alias(p, "--out", "--out-dir", dest="out_dir", metavar="DIR")
     p.add_argument("--only", action="append", default=[], metavar="CHAPTER",
                    help="run only this chapter: its file name, stem or a unique prefix "
                         "such as 04 (repeatable)")

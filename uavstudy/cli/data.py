@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import (add_force_flag, add_json_flag, deprecation, emit_json, float_arg, int_arg,
+from ._common import (add_force_flag, add_json_flag, emit_json, float_arg, int_arg,
                       writable_targets)
 
 #: ``uavstudy.data.GENERATORS`` and ``uavstudy.data.FORMATS`` (a test checks they agree).
@@ -65,9 +65,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "info", help="summarise a dataset file",
         description="Print a readable summary of a trajectory file (.npz, .csv or the "
                     "authors' .mat layout).")
-    q.add_argument("--data", default=None, metavar="PATH",
+    q.add_argument("--data", required=True, metavar="PATH",
                    help="a trajectory file: .npz, .csv or the authors' .mat layout")
-    q.add_argument("path", nargs="?", default=None, help=argparse.SUPPRESS)  # old spelling
     add_json_flag(q)
     q.set_defaults(func=_info)
 
@@ -156,15 +155,6 @@ def summarise(path: str) -> dict:
 
 
 def _info(args: argparse.Namespace) -> int:
-    from .._checks import InputError
-
-    if args.path is not None:
-        if args.data is not None:
-            raise InputError("give the file once, as --data PATH")
-        deprecation("info PATH", "info --data PATH")
-        args.data = args.path
-    if args.data is None:
-        raise InputError("--data is required: the trajectory file to summarise")
     info = summarise(args.data)
     if args.json:
         emit_json(info)

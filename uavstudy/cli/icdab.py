@@ -9,7 +9,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from ._common import (add_alias, add_force_flag, add_json_flag, emit_json, float_arg, int_arg,
+from ._common import (add_force_flag, add_json_flag, emit_json, float_arg, int_arg,
                       show_progress, writable_targets)
 
 AFTER_AVOIDANCE = "trajectories_after_avoidance.npz"
@@ -93,7 +93,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                         f"and {BATCHES} (each batch's UAV indices, 0-based, and the delay "
                         f"between batches); a folder that already holds either is refused "
                         f"unless --force")
-    add_alias(p, "--save", "--out-dir", dest="out_dir", metavar="DIR")
     add_force_flag(p, f"{AFTER_AVOIDANCE} and {BATCHES} in --out-dir")
     add_json_flag(p)
     p.set_defaults(func=_icdab)

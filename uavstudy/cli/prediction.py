@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any
 
-from ._common import add_alias, add_json_flag, deprecation, emit_json, int_arg, seeds_arg
+from ._common import add_json_flag, emit_json, int_arg, seeds_arg
 from ._common import add_force_flag, show_progress, writable_targets
 
 _DEFAULT_SPLIT = "0.7,0.15,0.15"
@@ -51,19 +51,6 @@ def _names_arg(text: str) -> list:
     return items
 
 
-def _seeds_flag(text: str) -> list:
-    """``--seeds``: a range or a list; a bare integer N is the old count (seeds 0..N-1)."""
-    stripped = text.strip()
-    if stripped.isdigit():
-        count = int(stripped)
-        if count < 1:
-            raise argparse.ArgumentTypeError(f"a count of seeds must be >= 1, got {count}; "
-                                             "give a range such as 0:5")
-        deprecation(f"--seeds {count} (a count)", f"--seeds 0:{count}")
-        return list(range(count))
-    return seeds_arg(text)
-
-
 def register(sub: Any) -> None:
     """Add the prediction commands to the ``uavstudy`` parser."""
     def common(p: argparse.ArgumentParser) -> None:
@@ -101,7 +88,6 @@ def register(sub: Any) -> None:
     p.add_argument("--out", metavar="FILE", default=None,
                    help="write the trained network to FILE (.npz), atomically; its folder "
                         "must exist")
-    add_alias(p, "--save", "--out", dest="out", metavar="FILE")
     add_force_flag(p, "--out")
     add_json_flag(p)
     p.set_defaults(func=_train)
@@ -115,7 +101,7 @@ def register(sub: Any) -> None:
                     "training has finished. A progress bar goes to standard error on a "
                     "terminal.")
     common(c)
-    c.add_argument("--seeds", type=_seeds_flag, default=list(range(5)), metavar="SEEDS",
+    c.add_argument("--seeds", type=seeds_arg, default=list(range(5)), metavar="SEEDS",
                    help="seeds as START:STOP (STOP excluded) or a list such as 3,7 (default: "
                         "0:5); a bare integer N, the old count, means 0:N")
     c.add_argument("--out", required=True, metavar="FILE",

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import (add_alias, add_json_flag, emit_json, float_arg, int_arg, seeds_arg,
+from ._common import (add_json_flag, emit_json, float_arg, int_arg, seeds_arg,
                       show_progress)
 
 _EXAMPLES = """\
@@ -54,7 +54,6 @@ def register(sub) -> None:
                         "created if absent; a rerun of the same task and grid resumes it, "
                         "reusing its finished cells and overwriting nothing (without it, "
                         "nothing is written and the table is printed as CSV)")
-    add_alias(p, "--out", "--out-dir", dest="out_dir")
     p.add_argument("--force", action="store_true",
                    help="run into an --out-dir that holds another grid of the same task: its "
                         "cells are kept and reused where they match, and its results.csv is "

@@ -58,11 +58,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="metres added to 2R, >= 0 (default: 0)")
     p.add_argument("--launch-tolerance", type=float_arg, default=0.0, metavar="S",
                    help="seconds by which every launch may err, >= 0 (default: 0)")
-    p.add_argument("--search-seed", type=int_arg, default=None, metavar="S",
+    p.add_argument("--search-seed", type=int_arg, default=0, metavar="S",
                    help="seed of the planner's local search, >= 0 (default: 0); --fly's air "
                         "has its own, --flight-seed")
-    p.add_argument("--seed", type=int_arg, default=None, metavar="S",
-                   help=argparse.SUPPRESS)  # the former name of --search-seed
     p.add_argument("--ground", default="absent", choices=GROUND_RULES,
                    help="what a UAV is before its launch and after its landing: absent (not "
                         "there), present (a point on its pad, chapter 4's rule) or occupied "
@@ -123,16 +121,6 @@ def _check(args: argparse.Namespace) -> None:
     positive(args.collision_radius, "--collision-radius")
     real(args.margin, "--margin", minimum=0.0)
     real(args.launch_tolerance, "--launch-tolerance", minimum=0.0)
-    if args.seed is not None:
-        if args.search_seed is not None:
-            raise InputError("give --search-seed once (--seed is its former name)")
-        from ._common import deprecation
-
-        deprecation("takeoff --seed", "takeoff --search-seed")
-        args.search_seed = args.seed
-    if args.search_seed is None:
-        args.search_seed = 0
-    args.seed = args.search_seed  # what --fly and the baselines read
     positive_int(args.search_seed, "--search-seed", minimum=0)
     positive_int(args.budget, "--budget", minimum=0)
     if args.occupied_height is not None:
@@ -223,7 +211,7 @@ def _baseline(args: argparse.Namespace, swarm):
     if args.planner == "orca":
         launch = (None if args.orca_launches is None
                   else _orca_launches(args.orca_launches, swarm.n_uavs))
-        run = orca_takeoff(swarm.positions, clock, launch, radius, margin, seed=args.seed)
+        run = orca_takeoff(swarm.positions, clock, launch, radius, margin, seed=args.search_seed)
     else:
         try:
             run = layer_takeoff(swarm.positions, clock, radius, margin, launch=args.layers_launch,

@@ -16,7 +16,6 @@ extension point is :mod:`.strategies`: a padding (the shape of a manoeuvre)
 and a direction (which way it moves), each a small class with one method,
 registered by name with :func:`register_padding` / :func:`register_direction`.
 """
-from .._compat import moved_getattr as _moved_getattr
 from .avoidance import AvoidanceResult
 from .avoidance import apply_padding
 from .avoidance import avoid_collisions
@@ -140,8 +139,3 @@ __all__ = [
     "tracking_error",
     "verify_schedule",
 ]
-
-# the seed records moved up to the studies layer (deprecated here for one release)
-__getattr__ = _moved_getattr(__name__, {
-    name: "uavstudy.studies" for name in (
-        "PAPER_SAFE_DISTANCES", "SEED_DEFAULTS", "seed_record", "swarm_record")})

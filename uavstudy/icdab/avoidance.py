@@ -53,7 +53,7 @@ from ..data import as_positions
 from ..data.convert import Trajectories
 from ..paper import MANIPULATION_LIMIT, PADDING_HALF_WIDTH
 from ._geometry import _sq
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .report import CollisionReport
 from .smooth import SmoothPadding
 from .strategies import (ALIGNMENTS, AwayFromOther, Direction, Padding, TrianglePadding,
@@ -310,7 +310,6 @@ class AvoidanceResult(SummaryDisplay):
         }
 
 
-@legacy_safety("avoid_collisions", ("collision_radius", "safe_distance"), dropped=("_shared",))
 def avoid_collisions(swarm: Swarm | Trajectories, *, mode: str = "modified",
                      limit: int = MANIPULATION_LIMIT, k: int = PADDING_HALF_WIDTH,
                      padding: str | Padding = "triangle", direction: str | Direction = "z",
@@ -461,7 +460,6 @@ def avoid_collisions(swarm: Swarm | Trajectories, *, mode: str = "modified",
         remaining=remaining, parameters=params, swarm=after)
 
 
-@legacy_safety("avoidance_sweep", ("collision_radius",), keep=1)
 def avoidance_sweep(swarm: Swarm | Trajectories, safe_distances, **kwargs: Any) -> dict:
     """:func:`avoid_collisions` at every safe distance, sharing what the paths alone fix.
 

@@ -24,7 +24,7 @@ import numpy as np
 from .._checks import InputError, choice
 from .._display import SummaryDisplay
 from ..data.convert import Trajectories
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .report import CollisionReport
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS
 from .swarm import Swarm
@@ -201,8 +201,6 @@ def _off_list_conflicts(report: CollisionReport, off: np.ndarray) -> list:
     return sorted(int(u) for u in taken)
 
 
-@legacy_safety("icdab_batches", ("collision_radius", "threshold"), keep=1,
-               samples_default=True, dropped=("report",))
 def icdab_batches(swarm: Swarm | Trajectories, batching_list, *,
                   time_model: str = DEFAULT_TIME_MODEL, method: str = "greedy",
                   airborne_only: bool = False) -> Batches:
@@ -277,8 +275,6 @@ def _graph(nodes, adjacency):
     return g
 
 
-@legacy_safety("baseline_batches", ("collision_radius", "threshold"), samples_default=True,
-               dropped=("report",))
 def baseline_batches(swarm: Swarm | Trajectories, *, time_model: str = DEFAULT_TIME_MODEL,
                      airborne_only: bool = False) -> Batches:
     """The standard baseline: batch every UAV involved in a collision, no avoidance.

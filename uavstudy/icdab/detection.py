@@ -26,7 +26,6 @@ schedule) is a :class:`~uavstudy.icdab.Swarm`, which finds its conflicts once.
 """
 from __future__ import annotations
 
-import functools
 from pathlib import Path
 
 import numpy as np
@@ -109,40 +108,6 @@ def _shared_clock(t: np.ndarray) -> np.ndarray | None:
     return t[0] if np.all(t == t[0]) else None
 
 
-def _legacy_call(new):
-    """Old calls ``detect_collisions(positions, collision_radius, times, time_threshold)`` warn.
-
-    They keep their old meaning for one release, the default time model
-    included (``'samples'``).
-    """
-
-    @functools.wraps(new)
-    def detect_collisions(positions, *args, **kwargs):
-        if not args and "collision_radius" not in kwargs:
-            return new(positions, **kwargs)
-        names = ("collision_radius", "times", "time_threshold")
-        if len(args) > len(names):
-            raise TypeError(f"detect_collisions takes the positions and keywords, got "
-                            f"{1 + len(args)} positional arguments")
-        for name, value in zip(names, args):
-            if name in kwargs:
-                raise TypeError(f"detect_collisions got {name!r} twice")
-            kwargs[name] = value
-        from .._compat import warn_renamed
-
-        warn_renamed("detect_collisions(positions, collision_radius, ...)",
-                     "detect_collisions(positions, threshold=..., time_model=...) with every "
-                     "argument after the positions by keyword (threshold default 2R = 1 m; "
-                     "time_model default 'linear', 'samples' for the paper's count)")
-        radius = positive(kwargs.pop("collision_radius"), "collision_radius")
-        kwargs["threshold"] = distance_threshold(radius, kwargs.get("threshold"))
-        kwargs.setdefault("time_model", "samples")
-        return _detect(positions, radius=radius, **kwargs)
-
-    return detect_collisions
-
-
-@_legacy_call
 def detect_collisions(positions, *, threshold: float | None = None, times=None,
                       time_threshold=None, active=None, method: str = "fast",
                       time_model: str = DEFAULT_TIME_MODEL,

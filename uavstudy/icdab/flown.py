@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .batching import Batches
 from .detection import _detect
 from .timeline import sample_period, verify_schedule
@@ -32,7 +32,6 @@ from .timeline import sample_period, verify_schedule
 __all__ = ["fly_schedule", "tracking_error"]
 
 
-@legacy_safety("fly_schedule", ("collision_radius", "threshold"), keep=2)
 def fly_schedule(swarm: Any, batches: Batches, delay_s: float | None, *, rng: Any = 0,
                  **flight_params: float) -> dict:
     """Fly the paths of a take-off schedule and check them as flown.

@@ -17,7 +17,7 @@ import numpy as np
 from .._checks import InputError, choice, positive, positive_int
 from ..data.convert import Trajectories
 from ..paper import MANIPULATION_LIMIT, PADDING_HALF_WIDTH, SAFE_DISTANCE
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .avoidance import _manoeuvre
 from .batching import clique_bound, conflict_graph, dsatur_batches
 from .run import ICDABResult, ICDABView, cascade_manipulations, icdab_memory, run_icdab
@@ -75,7 +75,6 @@ def batching_bounds(result: ICDABResult) -> dict:
     return out
 
 
-@legacy_safety("cascade_example", ("collision_radius", "small", "large"), samples_default=True)
 def cascade_example(swarm: Swarm | Trajectories, *, small: float = SAFE_DISTANCE,
                     large: float = 2.9, k: int = PADDING_HALF_WIDTH,
                     padding: str | Padding = "triangle", direction: str | Direction = "z",
@@ -173,7 +172,6 @@ def _closest_to(pos: np.ndarray, u: int, time_model: str) -> np.ndarray:
     return out
 
 
-@legacy_safety("sweep_safe_distance", ("collision_radius",), keep=1)
 def sweep_safe_distance(swarm: Swarm | Trajectories, values: Iterable[float], *,
                         limit: int = MANIPULATION_LIMIT, k: int = PADDING_HALF_WIDTH,
                         padding: str | Padding = "triangle", direction: str | Direction = "z",

@@ -14,7 +14,6 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle
 
-from .._compat import moved_getattr as _moved_getattr
 from ..data import TrajectorySet, as_positions, as_trajectories
 from ..data.convert import Trajectories
 from ..paper import COLLISION_RADIUS, PADDING_HALF_WIDTH
@@ -431,8 +430,3 @@ def offline_jshtml(anim: Any, name: str = "takeoff", **kwargs: Any) -> str:
         raise RuntimeError("the animation's HTML still needs the network")
     return html
 
-
-# the figures of the seed records moved up to the studies layer (deprecated here, one release)
-__getattr__ = _moved_getattr(__name__, {
-    name: "uavstudy.studies.plots" for name in (
-        "plot_cascade_over_seeds", "plot_safe_distance_bands", "plot_strategies")})

@@ -25,15 +25,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._checks import InputError, choice, positive_int
-from .._compat import warn_renamed
 from .._display import SummaryDisplay
 from ..data import TrajectorySet
 from ..data.convert import Trajectories
 from ..paper import MANIPULATION_LIMIT, PADDING_HALF_WIDTH
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .avoidance import (DEFAULT_BUDGET, MODES, AvoidanceResult, avoid_collisions,
                         avoidance_memory, path_lengths)
-from .batching import BATCH_METHODS, Batches, baseline_batches, icdab_batches
+from .batching import Batches, baseline_batches, icdab_batches
 from .report import CollisionReport
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS
 from .schedule import GROUND_RULES, ScheduleResult, smallest_safe_delay
@@ -144,37 +143,6 @@ class ICDABResult(SummaryDisplay):
         (True, 'samples')
         """
         return ICDABView(self, choice(time_model, "time_model", TIME_MODELS))
-
-    def detection_in(self, time_model: str) -> CollisionReport:
-        """Deprecated: ``view(time_model).detection``."""
-        warn_renamed("ICDABResult.detection_in(time_model)",
-                     "ICDABResult.view(time_model).detection")
-        return self.view(time_model).detection
-
-    def remaining_in(self, time_model: str) -> CollisionReport:
-        """Deprecated: ``view(time_model).remaining``."""
-        warn_renamed("ICDABResult.remaining_in(time_model)",
-                     "ICDABResult.view(time_model).remaining")
-        return self.view(time_model).remaining
-
-    def batches_in(self, time_model: str, method: str = "greedy") -> Batches:
-        """Deprecated: ``view(time_model).batches`` (``.dsatur_batches`` for DSatur)."""
-        warn_renamed("ICDABResult.batches_in(time_model, method)",
-                     "ICDABResult.view(time_model).batches or .dsatur_batches")
-        view = self.view(time_model)
-        return view.batches if choice(method, "method", BATCH_METHODS) == "greedy" \
-            else view.dsatur_batches
-
-    def listed_in(self, time_model: str) -> list:
-        """Deprecated: ``view(time_model).listed``."""
-        warn_renamed("ICDABResult.listed_in(time_model)", "ICDABResult.view(time_model).listed")
-        return self.view(time_model).listed
-
-    def baseline_in(self, time_model: str) -> Batches:
-        """Deprecated: ``view(time_model).baseline``."""
-        warn_renamed("ICDABResult.baseline_in(time_model)",
-                     "ICDABResult.view(time_model).baseline")
-        return self.view(time_model).baseline
 
     def after_avoidance(self) -> TrajectorySet:
         """The paths after avoidance, as a TrajectorySet with the run's parameters."""
@@ -381,7 +349,6 @@ def icdab_memory(n_uavs: int, n_samples: int) -> int:
     return avoidance_memory(n_uavs, n_samples) + 5 * n_uavs * n_samples * 3 * 8
 
 
-@legacy_safety("run_icdab", ("collision_radius", "safe_distance"), dropped=("_detections",))
 def run_icdab(swarm: Swarm | Trajectories, *, limit: int = MANIPULATION_LIMIT,
               mode: str = "modified", k: int = PADDING_HALF_WIDTH,
               padding: str | Padding = "triangle", direction: str | Direction = "z",

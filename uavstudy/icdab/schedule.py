@@ -23,7 +23,7 @@ from .._checks import choice, positive_int, real
 from .._display import SummaryDisplay
 from ..data.convert import Trajectories
 from ._geometry import _sq
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .report import CollisionReport
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS
 from .swarm import Swarm, close_points
@@ -164,8 +164,6 @@ class ScheduleResult(SummaryDisplay):
                 ("checked_delay_s", self.checked_delay_samples * self.sample_period)]
 
 
-@legacy_safety("collision_curve", ("collision_radius", "threshold", "ground"), keep=2,
-               dropped=("_points", "time_model"))
 def collision_curve(swarm: Swarm | Trajectories, batches, max_delay_samples: int, *,
                     ground: str = "absent", airborne_only: bool = False):
     """Colliding pairs of the whole schedule for every delay 0 .. ``max_delay_samples``.
@@ -299,9 +297,6 @@ def _close(points: np.ndarray, bidx: np.ndarray, thr2: float) -> set:
     return out
 
 
-@legacy_safety("smallest_safe_delay", ("times", "collision_radius", "threshold", "ground",
-                                       "max_delay"), keep=1, samples_default=True,
-               dropped=("report", "_points"))
 def smallest_safe_delay(swarm: Swarm | Trajectories, batches, *, ground: str = "absent",
                         max_delay: float | None = None, time_model: str = DEFAULT_TIME_MODEL,
                         airborne_only: bool = False) -> ScheduleResult:

@@ -35,7 +35,7 @@ from .detection import _detect, _linear_clock, _linear_report, _sample_report, _
 from .report import CollisionReport
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS, SafetyParams
 
-__all__ = ["Swarm", "close_points"]
+__all__ = ["Swarm", "as_swarm", "close_points"]
 
 #: Up to this many (UAV, sample) points the close points come from one (x, y) tree shared by
 #: every altitude-only change; above it, from one 3-D tree per set of paths (less memory).
@@ -410,3 +410,12 @@ def close_points(positions: Any, threshold: float) -> tuple:
     keep = _sq(d[:, 0], d[:, 1], d[:, 2]) < thr * thr
     a, b = a[keep], b[keep]
     return a // s, a % s, b // s, b % s
+
+
+def as_swarm(data: Any) -> Swarm:
+    """``data`` as a :class:`Swarm`: itself, or trajectories with the paper's safety parameters.
+
+    Every function of ICDAB that takes a swarm takes plain trajectories too (a
+    TrajectorySet, a path or an array) through this.
+    """
+    return data if isinstance(data, Swarm) else Swarm(data)

@@ -44,7 +44,7 @@ import numpy as np
 from .._checks import InputError, choice, positive_int
 from ..data.convert import Trajectories
 from ..paper import MANIPULATION_LIMIT, PADDING_HALF_WIDTH
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .avoidance import path_lengths
 from .batching import (Batches, baseline_batches, conflict_graph, dsatur_batches,
                        greedy_batches)
@@ -97,8 +97,6 @@ class TakeoffPlan:
     result: Any = None
 
 
-@legacy_safety("takeoff_plans", ("collision_radius", "safe_distance"),
-               dropped=("icdab", "icdab_smooth"))
 def takeoff_plans(swarm: Swarm | Trajectories, *, limit: int = MANIPULATION_LIMIT,
                   k: int = PADDING_HALF_WIDTH, time_model: str = DEFAULT_TIME_MODEL,
                   ground: str = "absent", max_delay: float | None = None) -> dict:
@@ -138,8 +136,6 @@ def takeoff_plans(swarm: Swarm | Trajectories, *, limit: int = MANIPULATION_LIMI
     return out
 
 
-@legacy_safety("takeoff_strategies", ("collision_radius", "safe_distance"),
-               dropped=("icdab", "icdab_smooth"))
 def takeoff_strategies(swarm: Swarm | Trajectories, *, limit: int = MANIPULATION_LIMIT,
                        k: int = PADDING_HALF_WIDTH, time_model: str = DEFAULT_TIME_MODEL,
                        ground: str = "absent", max_delay: float | None = None,

@@ -37,7 +37,7 @@ import numpy as np
 from .._checks import InputError, choice, finite_array, positive_int, real
 from ..data import as_positions
 from ..data.convert import Trajectories
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .batching import Batches
 from .detection import _detect
 from .report import CollisionReport
@@ -192,8 +192,6 @@ def schedule_positions(positions, batches, delay_samples, ground: str = "absent"
     return (out, active, np.arange(total, dtype=float)) if return_times else (out, active)
 
 
-@legacy_safety("verify_schedule", ("collision_radius", "threshold", "ground", "method"), keep=2,
-               samples_default=True)
 def verify_schedule(swarm: Swarm | Trajectories, batches, delay_samples, *,
                     ground: str = "absent", method: str = "fast",
                     time_model: str = DEFAULT_TIME_MODEL,

@@ -26,7 +26,6 @@ The modules, one concept each:
 The grids of runs that the chapters compare, over seeds, are one layer up, in
 :mod:`uavstudy.studies` (:func:`~uavstudy.studies.compare_activations`).
 """
-from .._compat import moved_getattr as _moved_getattr
 from .ablation_experiments import ABLATION_PARTS
 from .ablation_experiments import CODED_VARIANTS
 from .ablation_experiments import ablation_parts
@@ -34,7 +33,6 @@ from .ablation_experiments import hyperparameter_settings
 from .ablation_experiments import label_sweeps
 from .ablation_experiments import net_input_medians
 from .ablation_experiments import noise_free_flight
-from .activations import ACTIVATIONS
 from .activations import ADAPTOSWELLIGAUSS_VARIANTS
 from .activations import PAPER_ACTIVATIONS
 from .activations import Activation
@@ -85,7 +83,6 @@ from .training import train_axis
 
 __all__ = [
     "ABLATION_PARTS",
-    "ACTIVATIONS",
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "Activation",
     "ActivationLike",
@@ -140,11 +137,3 @@ __all__ = [
     "train_lm",
     "training_memory",
 ]
-
-# the grids moved up to the studies layer (deprecated here for one release)
-__getattr__ = _moved_getattr(__name__, {
-    **{name: "uavstudy.studies" for name in (
-        "InMemoryTrajectories", "cell_keys", "cell_record", "hyperparameter_sweeps",
-        "prediction_cell", "run_grids", "tidy_rows")},
-    "run_grid": "uavstudy.studies:compare_activations",
-})

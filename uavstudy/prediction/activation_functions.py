@@ -54,7 +54,6 @@ from .._checks import InputError, positive_int, real
 from ..paper import ACTIVATION_HYPERPARAMETERS as _PAPER
 
 __all__ = [
-    "ACTIVATIONS",
     "PAPER_ACTIVATIONS",
     "RESERVED_NAMES",
     "Activation",
@@ -70,10 +69,6 @@ __all__ = [
 #: The eight activations of the paper's Tables 5-7, in the paper's order: the default grid.
 PAPER_ACTIVATIONS = ("sigmoid", "tanh", "relu", "leaky_relu", "swish", "maxout", "elliott",
                      "adaptoswelligauss")
-
-#: The former name of :data:`PAPER_ACTIVATIONS`, kept for old scripts. It is the paper's eight,
-#: not the registry: :func:`activation_names` lists every registered name.
-ACTIVATIONS = PAPER_ACTIVATIONS
 
 #: The label of the least-squares baseline in result tables; no activation may take it.
 RESERVED_NAMES = ("linear",)

@@ -25,13 +25,12 @@ import re
 from typing import Any, Callable, Mapping, Union
 
 from .._checks import InputError
-from .activation_functions import (ACTIVATIONS, PAPER_ACTIVATIONS, RESERVED_NAMES, Activation,
+from .activation_functions import (PAPER_ACTIVATIONS, RESERVED_NAMES, Activation,
                                    Elliott, LeakyReLU, Maxout, ReLU, Sigmoid, Swish, Tanh)
 from .adaptoswelligauss import (ADAPTOSWELLIGAUSS_VARIANTS, AdaptoSwelliGauss,
                                 ContinuousAdaptoSwelliGauss, ElliottGauss)
 
 __all__ = [
-    "ACTIVATIONS",
     "ADAPTOSWELLIGAUSS_VARIANTS",
     "PAPER_ACTIVATIONS",
     "Activation",

@@ -64,8 +64,6 @@ class FitnetRegressor:
     fit_scaling : {'train', 'all'}
         Fit ``removeconstantrows`` and ``mapminmax`` on the training samples or
         on all samples given to ``fit``.
-    rng : deprecated
-        The old name of ``random_state``; it warns in ``fit`` (one release).
 
     Attributes
     ----------
@@ -91,8 +89,7 @@ class FitnetRegressor:
 
     def __init__(self, hidden: int = 15, activation: ActivationLike = "tanh", epochs: int = 1000,
                  random_state: Any = None, validation_fraction: float = 0.15,
-                 max_fail: int = 6, min_grad: float = 1e-7, fit_scaling: str = "train",
-                 rng: Any = "deprecated") -> None:
+                 max_fail: int = 6, min_grad: float = 1e-7, fit_scaling: str = "train") -> None:
         self.hidden = hidden
         self.activation = activation
         self.epochs = epochs
@@ -101,7 +98,6 @@ class FitnetRegressor:
         self.max_fail = max_fail
         self.min_grad = min_grad
         self.fit_scaling = fit_scaling
-        self.rng = rng
 
     # --- scikit-learn's estimator protocol ---------------------------------------------------
     @classmethod
@@ -152,13 +148,7 @@ class FitnetRegressor:
         if n < 2:
             raise ValueError(f"FitnetRegressor needs >= 2 samples (one to train on, one to "
                              f"validate on), got {n} sample")
-        seed = self.random_state
-        if not (isinstance(self.rng, str) and self.rng == "deprecated"):
-            from .._compat import warn_renamed
-
-            warn_renamed("FitnetRegressor(rng=...)", "FitnetRegressor(random_state=...)")
-            seed = self.rng if seed is None else seed
-        gen = as_rng(seed, "random_state")
+        gen = as_rng(self.random_state, "random_state")
         perm = gen.permutation(n)
         n_val = min(max(int(np.floor(vf * n + 0.5)), 1), n - 1)
         val, train = np.sort(perm[:n_val]), np.sort(perm[n_val:])

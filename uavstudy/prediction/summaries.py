@@ -11,7 +11,6 @@ from typing import Any, Sequence
 import numpy as np
 
 from .._checks import InputError, choice
-from .._compat import renamed_constant
 from .._stats import LINEAR_FLOOR_M2, TRAINING_RESOLUTION_M2, stable_number, stable_range
 from .training import AXES, CLEAN_TEST, SPLITS
 from .metrics import METRICS
@@ -209,9 +208,3 @@ def short_table(results: Any, axis: str, split: str = "test", paper: bool = True
             row["× the linear map"] = f"{med / lin:.3g}"
         rows[label(act)] = row
     return pd.DataFrame.from_dict(rows, orient="index")
-
-
-#: The old name ``ROUNDING_FLOOR_M2`` of :data:`TRAINING_RESOLUTION_M2`: one release.
-__getattr__ = renamed_constant(__name__, "ROUNDING_FLOOR_M2", "TRAINING_RESOLUTION_M2",
-                               TRAINING_RESOLUTION_M2,
-                               "it is how far training moves, not floating-point rounding")

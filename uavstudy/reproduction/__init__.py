@@ -115,10 +115,3 @@ __all__ = [
     "write_summary_findings",
     "write_verdicts",
 ]
-
-
-def __getattr__(name: str):
-    """``ROUNDING_FLOOR_M2``, the old name of :data:`TRAINING_RESOLUTION_M2`: one release."""
-    if name == "ROUNDING_FLOOR_M2":
-        return policy.__getattr__(name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -94,7 +94,6 @@ import numpy as np
 import pandas as pd
 
 from .._checks import InputError, choice, real
-from .._compat import renamed_constant
 from .._stats import RANGE_PERCENTILES, TRAINING_RESOLUTION_M2, observed_range, percentile_of
 from .._stats import decades as _decades
 from .._stats import spearman_interval as _spearman
@@ -154,11 +153,6 @@ BY_CONSTRUCTION = {
              "conflict-free by definition",
 }
 
-
-#: The old name ``ROUNDING_FLOOR_M2`` of :data:`TRAINING_RESOLUTION_M2`: one release.
-__getattr__ = renamed_constant(__name__, "ROUNDING_FLOOR_M2", "TRAINING_RESOLUTION_M2",
-                               TRAINING_RESOLUTION_M2,
-                               "it is how far training moves, not floating-point rounding")
 
 #: The policy as data: what is compared, the tolerance, how the seeds enter, the second reading.
 POLICY = {

@@ -272,23 +272,6 @@ class Claim:
         if self.level == "part" and not self.part_of:
             raise InputError(f"part {self.id!r} must name the claim it is part of")
 
-    @property
-    def alternative_verdict(self) -> str:
-        """Deprecated: :attr:`second_verdict` (the policy's name)."""
-        from .._compat import warn_renamed
-
-        warn_renamed("Claim.alternative_verdict", "Claim.second_verdict")
-        return self.second_verdict
-
-    @property
-    def alternative_reading(self) -> str:
-        """Deprecated: :attr:`second_reading` (the policy's name)."""
-        from .._compat import warn_renamed
-
-        warn_renamed("Claim.alternative_reading", "Claim.second_reading")
-        return self.second_reading
-
-
 _SECTIONS = ("abstract", "1", "2", "3.2", "4", "4.1", "4.2")
 
 

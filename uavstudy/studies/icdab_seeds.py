@@ -258,8 +258,7 @@ def seed_record(params: SeedParams, seed: int) -> SeedRecord:
     Parameters
     ----------
     params : SeedParams
-        The record's parameters (a dict of :data:`SEED_DEFAULTS`' keys is the
-        old call: it warns and returns the flat record, for one release).
+        The record's parameters.
     seed : int
         The swarm's seed (:func:`uavstudy.data.generate_swarm`).
 
@@ -269,13 +268,6 @@ def seed_record(params: SeedParams, seed: int) -> SeedRecord:
     """
     from ..data import generate_swarm
 
-    if isinstance(params, Mapping):
-        from .._compat import warn_renamed
-
-        warn_renamed("seed_record(params: dict, seed)",
-                     "seed_record(SeedParams(...), seed), which returns a SeedRecord "
-                     "(.flat() is the old dict)")
-        return seed_record(SeedParams.from_mapping(params), seed).flat()
     if not isinstance(params, SeedParams):
         raise InputError(f"params must be a SeedParams, got {type(params).__name__}")
     swarm = generate_swarm(params.n_uavs, seed=positive_int(seed, "seed", minimum=0),
@@ -283,8 +275,7 @@ def seed_record(params: SeedParams, seed: int) -> SeedRecord:
     return swarm_record(swarm, params)
 
 
-def swarm_record(data: Swarm | Trajectories, params: SeedParams | None = None,
-                 **legacy: Any) -> SeedRecord:
+def swarm_record(data: Swarm | Trajectories, params: SeedParams | None = None) -> SeedRecord:
     """Every figure of chapter 4 on one swarm, as one record (keys: the module notes).
 
     Parameters
@@ -301,20 +292,6 @@ def swarm_record(data: Swarm | Trajectories, params: SeedParams | None = None,
     SeedRecord
         Text-free keys; int, float, bool or None values.
     """
-    if legacy:  # the old keywords (collision_radius=..., times=...): one release
-        from .._compat import warn_renamed
-
-        warn_renamed("swarm_record(data, collision_radius=..., ...)",
-                     "swarm_record(data, SeedParams(...)), which returns a SeedRecord "
-                     "(.flat() is the old dict)")
-        times = legacy.pop("times", None)
-        fields = {f.name for f in dataclasses.fields(SeedParams)}
-        bad = sorted(set(legacy) - fields)
-        if bad:
-            raise TypeError(f"swarm_record got unknown keyword(s) {', '.join(bad)}")
-        if times is not None:
-            data = Swarm(data, times=times)
-        return swarm_record(data, SeedParams(**legacy)).flat()
     p = SeedParams() if params is None else params
     if isinstance(data, Swarm):
         if data.safety != p.safety:

@@ -8,7 +8,6 @@ tasks (``"icdab"``, ``"icdab_seeds"``, ``"train"``) are defined in
 ``concurrent.futures`` executor, a Dask cluster included
 (``pip install -e '.[cluster]'``).
 """
-from .._compat import moved_getattr as _moved_getattr
 from .grid import cell_key
 from .grid import describe
 from .grid import expand_grid
@@ -40,7 +39,3 @@ __all__ = [
     "task_names",
     "unregister_task",
 ]
-
-# the study's records moved to the studies layer (deprecated here for one release)
-__getattr__ = _moved_getattr(__name__, {"icdab_record": "uavstudy.studies.tasks",
-                                       "train_record": "uavstudy.studies.tasks"})

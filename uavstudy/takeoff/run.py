@@ -103,8 +103,7 @@ def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: floa
                 climb_height: float | None = None, join_time: float | None = None,
                 cap: float = TAKEOFF_CAP_S, ground="absent",
                 occupied_height: float | None = None, fly: bool = False,
-                envelope: str = "default", flight_seed: int = 0,
-                seed: int | None = None) -> TakeoffRun:
+                envelope: str = "default", flight_seed: int = 0) -> TakeoffRun:
     """Plan a take-off, verify it, bound it and (``fly``) fly it.
 
     Parameters
@@ -125,8 +124,6 @@ def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: floa
         Also fly one draw of the air with the tracking autopilot.
     envelope, flight_seed
         That draw's air and seed (separate from the search's ``search_seed``).
-    seed : int, optional
-        The former name of ``search_seed``.
 
     Returns
     -------
@@ -134,8 +131,6 @@ def run_takeoff(data, planner: str = "launch-offsets", *, launch_tolerance: floa
     """
     from .ground import check_pads, ground_rule
 
-    if seed is not None:
-        search_seed = seed
     planner = choice(planner, "planner", PLANNERS)
     tol = real(launch_tolerance, "launch_tolerance", minimum=0.0)
     rule = ground_rule(ground, occupied_height)
