@@ -33,6 +33,7 @@ import math
 from typing import Iterable
 
 from .._checks import InputError, choice
+from ..paper import COLLISION_RADIUS
 
 __all__ = ["CONFIRM_DRAWS", "MARGIN_STEP_M", "SEARCH_DRAWS", "search_passing_margin",
            "acceptance_grid"]
@@ -96,7 +97,7 @@ def _run(params: dict, seeds, store, workers: int):
 
 
 def search_passing_margin(planner: str, envelope: str, pads: str, *, store=None,
-                          workers: int = 2, collision_radius: float = 0.5,
+                          workers: int = 2, collision_radius: float = COLLISION_RADIUS,
                           n_uavs: int = 500, log=print) -> list:
     """Search and confirm one planner's passing margin (the module notes).
 
