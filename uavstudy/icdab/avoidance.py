@@ -52,7 +52,7 @@ from .._display import SummaryDisplay
 from ..data import as_positions
 from ..data.convert import Trajectories
 from ..paper import MANIPULATION_LIMIT, PADDING_HALF_WIDTH
-from ._geometry import _sq
+from .._kernels.grid import _sq
 from .swarm import as_swarm
 from .report import CollisionReport
 from .smooth import SmoothPadding

@@ -2,7 +2,7 @@
 
 Paper section 3.3.1, the geometric check; :ref:`methods-icdab-detection`. Each
 computes the squared distance the same way, ``dx*dx + dy*dy + dz*dz``
-(:func:`._geometry._sq`), and compares it with ``threshold**2``:
+(:func:`uavstudy._kernels.grid._sq`), and compares it with ``threshold**2``:
 
 * ``brute`` -- every pair, every sample: the reference the tests trust;
 * ``sweep`` -- same-sample checks only: the points of each sample sorted by x,
@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._geometry import _cell_pairs, _sq
+from .._kernels.grid import _cell_pairs, _sq
 
 
 def _points(pos: np.ndarray, act):

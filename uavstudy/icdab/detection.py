@@ -12,13 +12,13 @@ collide where they come closer than the *distance threshold*, by default
 * ``'linear'`` (beyond the paper, the default of every safety function): in
   continuous time, for straight flight at constant speed between consecutive
   samples (what a waypoint follower flies). Over each interval the distance
-  of two UAVs has a closed-form minimum (:mod:`.continuous`), so the check is
+  of two UAVs has a closed-form minimum (:mod:`uavstudy._kernels.continuous`), so the check is
   exact, not a finer sampling. An event is then ``(i, j, interval)``,
   interval ``k`` running from sample ``k`` to ``k + 1``. Every pair found at
   the samples is found here too.
 
 At the samples four implementations (:mod:`.backends`) give the same answer
-bit for bit; in continuous time two (:mod:`.continuous`). ``method="fast"``
+bit for bit; in continuous time two (:mod:`uavstudy._kernels.continuous`). ``method="fast"``
 picks ``grid`` for same-sample checks and in continuous time (its cost grows
 with the number of close pairs, not with the square of the swarm), and
 ``kdtree`` otherwise. A swarm checked several times (avoidance, batching, the
@@ -32,10 +32,10 @@ import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive, real
 from ..paper import COLLISION_RADIUS
-from ._geometry import _sq
+from .._kernels.grid import _sq
 from .backends import (_brute_clock, _brute_same, _grid_same, _kdtree_clock, _kdtree_same,
                        _sweep_same)
-from .continuous import _instant_events, _linear_brute, _linear_grid
+from .._kernels.continuous import _instant_events, _linear_brute, _linear_grid
 from .report import CollisionReport, _pairs_of
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS
 

@@ -25,7 +25,7 @@ import numpy as np
 
 from .._checks import positive, positive_int
 from ..data import as_positions
-from ._geometry import _sq
+from .._kernels.grid import _sq
 
 __all__ = [
     "close_pair_probability",

@@ -157,7 +157,7 @@ def cascade_example(swarm: Swarm | Trajectories, *, small: float = SAFE_DISTANCE
 
 def _closest_to(pos: np.ndarray, u: int, time_model: str) -> np.ndarray:
     """Every UAV's closest approach to UAV ``u`` (``inf`` for ``u`` itself), metres."""
-    from .continuous import _closest
+    from .._kernels.continuous import _closest
 
     d = pos - pos[u]
     if time_model == "samples":

@@ -263,7 +263,7 @@ def plot_between_samples(data: Trajectories, uav1: int, uav2: int, threshold: fl
     Centred on the pair's closest approach in continuous time; the straight-flight
     distance is drawn from ``per_interval`` points on each interval.
     """
-    from .continuous import segment_closest_approach
+    from .._kernels.continuous import segment_closest_approach
 
     pos = as_positions(data, "data")
     clock, xlabel = _clock(data, times, pos.shape[1])

@@ -11,7 +11,7 @@ defaults are the paper's (:mod:`uavstudy.paper`), written nowhere else.
 Where distances are taken is the *time model* (:data:`TIME_MODELS`):
 ``'samples'``, the paper's rule, at the samples only; ``'linear'``, in
 continuous time, for straight flight between consecutive samples, exact in
-closed form (:mod:`.continuous`). Every function of the package that makes a
+closed form (:mod:`uavstudy._kernels.continuous`). Every function of the package that makes a
 safety statement -- detection, batching, the schedule's check, the take-off
 strategies -- defaults to :data:`DEFAULT_TIME_MODEL`, ``'linear'``: the
 study's safety reading (no conflict inside a batch, a safe schedule) is made

@@ -22,7 +22,7 @@ import numpy as np
 from .._checks import choice, positive_int, real
 from .._display import SummaryDisplay
 from ..data.convert import Trajectories
-from ._geometry import _sq
+from .._kernels.grid import _sq
 from .swarm import as_swarm
 from .report import CollisionReport
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS

@@ -28,9 +28,9 @@ import numpy as np
 
 from .._checks import InputError, choice, finite_array
 from .._display import SummaryDisplay
-from ._geometry import _sq
+from .._kernels.grid import _sq
 from .backends import _grid_same
-from .continuous import _closest, _linear_grid
+from .._kernels.continuous import _closest, _linear_grid
 from .detection import _detect, _linear_clock, _linear_report, _sample_report, _sorted_events
 from .report import CollisionReport
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS, SafetyParams

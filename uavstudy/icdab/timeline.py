@@ -6,7 +6,7 @@ that delay. :func:`schedule_positions` lays every UAV on one clock, and
 safe, in the time model of that detection, when it finds no collision at
 all: "collision-free at the samples" (``time_model='samples'``, the paper's
 rule) or "collision-free in continuous time, for straight flight between
-samples" (``'linear'``, the default, see :mod:`.continuous`). The search for
+samples" (``'linear'``, the default, see :mod:`uavstudy._kernels.continuous`). The search for
 the smallest safe delay is :mod:`.schedule`.
 
 What a UAV does outside its flight is a choice (``ground``):

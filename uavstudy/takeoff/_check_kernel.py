@@ -4,7 +4,7 @@ Beyond the paper. A flight's true positions are kept from each UAV's launch
 to its landing (:class:`.tracked.TrackedFlight`); a UAV's *extended* position
 at a step is its pad before its launch and its landing point after its
 landing. The closed form of each step's closest approach is the detection's
-own (:func:`uavstudy.icdab._cells.segment_min`).
+own (:func:`uavstudy._kernels.cells.segment_min`).
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..icdab._cells import segment_min
+from .._kernels.cells import segment_min
 
 __all__ = ["pair_minima", "slab_chords"]
 

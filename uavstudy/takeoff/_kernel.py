@@ -148,7 +148,7 @@ def closest_at_shift(a0, da, A, Va, b0, db, B, Vb, shift):
     segments are flown, when it is reached (on UAV i's flight clock), and
     whether they are flown at a common instant at all.
     """
-    from ..icdab.continuous import segment_closest_approach
+    from .._kernels.continuous import segment_closest_approach
 
     # on UAV i's clock, segment b is flown over [b0 + s, b0 + s + db]
     lo = np.maximum(a0, b0 + shift)

@@ -306,7 +306,7 @@ def pair_intervals(cells, starts, counts, c_lo, c_hi, box, lo, hi, origin, width
     ----------
     cells, starts, counts : numpy.ndarray of int
         The grid's cells, sorted, and the first entry and count of each
-        (:func:`uavstudy.icdab._cells.cell_runs`); ``box`` is each entry's top.
+        (:func:`uavstudy._kernels.cells.cell_runs`); ``box`` is each entry's top.
     lo, hi : numpy.ndarray, shape (q, 3)
         Each top's box, widened by half the threshold.
     origin, width, ny, nz

@@ -24,8 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..icdab._cells import cell_runs
-from ..icdab._geometry import _grid_keys
+from .._kernels.cells import cell_runs
+from .._kernels.grid import _grid_keys
 from ._segments import _pieces_of, _slab_pairs
 
 __all__ = ["PathTree"]

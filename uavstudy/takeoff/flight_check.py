@@ -4,7 +4,7 @@ A pair of UAVs fails when, both taking part, their *true* distance falls
 below ``2R`` at any instant, each flying straight between its positions at
 consecutive steps of the autopilot (50 Hz): between two steps the relative
 position is linear, so each step's smallest distance has a closed form, the
-detection's own (:func:`uavstudy.icdab._cells.segment_min`). The check is
+detection's own (:func:`uavstudy._kernels.cells.segment_min`). The check is
 exact in continuous time for that motion; it never reads a measured
 position. Under the ``absent`` ground rule a UAV takes part from its flown
 launch to its landing, under ``present`` also as a point on its pad before
@@ -18,7 +18,7 @@ strays from its chord by more than the largest deviation ``delta`` found,
 and since both are straight between steps that bound holds at every
 instant. Two UAVs that come closer than ``r`` therefore have chords that
 come closer than ``r + 2 delta``: the continuous-time detection of chapter 4
-(:func:`uavstudy.icdab.continuous._linear_grid`, a grid broad phase and the
+(:func:`uavstudy._kernels.continuous._linear_grid`, a grid broad phase and the
 compiled closed form) on the slab bounds, at that threshold, proposes every
 (pair, slab) that can hold such an instant, and a compiled loop measures
 only those over their steps (:mod:`._check_kernel`).
@@ -162,7 +162,7 @@ def check_tracked(flight, collision_radius: float = COLLISION_RADIUS, ground: st
     >>> round(c.closest_m, 9), c.n_pairs_below_2r
     (0.8, 1)
     """
-    from ..icdab.continuous import _linear_grid
+    from .._kernels.continuous import _linear_grid
     from ._check_kernel import pair_minima, slab_chords
 
     started = time.perf_counter()

@@ -5,7 +5,7 @@ in the air, they come closer than the threshold ``D = 2R + margin``, each
 flying straight between its samples on its own clock shifted by its launch
 time. Over the time two segments are flown together their relative position
 is linear, so the closest approach has a closed form
-(:func:`uavstudy.icdab.continuous.segment_closest_approach`): merging the two
+(:func:`uavstudy._kernels.continuous.segment_closest_approach`): merging the two
 shifted clocks' breakpoints piece by piece is exactly what taking every pair
 of segments that are flown at a common instant does.
 

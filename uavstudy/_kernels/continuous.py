@@ -13,7 +13,7 @@ lies inside (0, 1), else at an end. A pair conflicts in an interval when the
 minimum is below the threshold (strict, as at the samples).
 
 Numerical care: the two end values are computed exactly as the sample rule
-computes them (same differences, same :func:`._geometry._sq` order), and the
+computes them (same differences, same :func:`.grid._sq` order), and the
 minimum taken is ``min(end values, interior value)``; so every conflict at a
 sample is also one in the interval on either side of it, bit for bit. The
 interior value is the squared norm of ``d0 + u* v`` (no cancellation-prone
@@ -43,8 +43,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._cells import cell_runs, linear_cell_events
-from ._geometry import _grid_keys, _sq
+from .cells import cell_runs, linear_cell_events
+from .grid import _grid_keys, _sq
 
 __all__ = ["segment_closest_approach"]
 

@@ -6,7 +6,7 @@ grid cell; these loops then meet each segment with the later segments of its
 own cell and with every segment of half of its neighbour cells, and decide
 each pair in closed form, without holding the candidate pairs in memory. The
 arithmetic is that of :func:`.continuous._closest` and
-:func:`._geometry._sq`, term by term in the same order, so the events and
+:func:`.grid._sq`, term by term in the same order, so the events and
 their distances are the same bits as the array code's. Compiled by numba
 (cached on disk after the first call).
 """
