@@ -12,13 +12,13 @@ collide where they come closer than the *distance threshold*, by default
 * ``'linear'`` (beyond the paper, the default of every safety function): in
   continuous time, for straight flight at constant speed between consecutive
   samples (what a waypoint follower flies). Over each interval the distance
-  of two UAVs has a closed-form minimum (:mod:`.continuous`), so the check is
+  of two UAVs has a closed-form minimum (:mod:`uavstudy._kernels.continuous`), so the check is
   exact, not a finer sampling. An event is then ``(i, j, interval)``,
   interval ``k`` running from sample ``k`` to ``k + 1``. Every pair found at
   the samples is found here too.
 
 At the samples four implementations (:mod:`.backends`) give the same answer
-bit for bit; in continuous time two (:mod:`.continuous`). ``method="fast"``
+bit for bit; in continuous time two (:mod:`uavstudy._kernels.continuous`). ``method="fast"``
 picks ``grid`` for same-sample checks and in continuous time (its cost grows
 with the number of close pairs, not with the square of the swarm), and
 ``kdtree`` otherwise. A swarm checked several times (avoidance, batching, the
@@ -26,17 +26,16 @@ schedule) is a :class:`~uavstudy.icdab.Swarm`, which finds its conflicts once.
 """
 from __future__ import annotations
 
-import functools
 from pathlib import Path
 
 import numpy as np
 
 from .._checks import InputError, choice, finite_array, positive, real
 from ..paper import COLLISION_RADIUS
-from ._geometry import _sq
+from .._kernels.grid import _sq
 from .backends import (_brute_clock, _brute_same, _grid_same, _kdtree_clock, _kdtree_same,
                        _sweep_same)
-from .continuous import _instant_events, _linear_brute, _linear_grid
+from .._kernels.continuous import _instant_events, _linear_brute, _linear_grid
 from .report import CollisionReport, _pairs_of
 from .safety import DEFAULT_TIME_MODEL, TIME_MODELS
 
@@ -109,40 +108,6 @@ def _shared_clock(t: np.ndarray) -> np.ndarray | None:
     return t[0] if np.all(t == t[0]) else None
 
 
-def _legacy_call(new):
-    """Old calls ``detect_collisions(positions, collision_radius, times, time_threshold)`` warn.
-
-    They keep their old meaning for one release, the default time model
-    included (``'samples'``).
-    """
-
-    @functools.wraps(new)
-    def detect_collisions(positions, *args, **kwargs):
-        if not args and "collision_radius" not in kwargs:
-            return new(positions, **kwargs)
-        names = ("collision_radius", "times", "time_threshold")
-        if len(args) > len(names):
-            raise TypeError(f"detect_collisions takes the positions and keywords, got "
-                            f"{1 + len(args)} positional arguments")
-        for name, value in zip(names, args):
-            if name in kwargs:
-                raise TypeError(f"detect_collisions got {name!r} twice")
-            kwargs[name] = value
-        from .._compat import warn_renamed
-
-        warn_renamed("detect_collisions(positions, collision_radius, ...)",
-                     "detect_collisions(positions, threshold=..., time_model=...) with every "
-                     "argument after the positions by keyword (threshold default 2R = 1 m; "
-                     "time_model default 'linear', 'samples' for the paper's count)")
-        radius = positive(kwargs.pop("collision_radius"), "collision_radius")
-        kwargs["threshold"] = distance_threshold(radius, kwargs.get("threshold"))
-        kwargs.setdefault("time_model", "samples")
-        return _detect(positions, radius=radius, **kwargs)
-
-    return detect_collisions
-
-
-@_legacy_call
 def detect_collisions(positions, *, threshold: float | None = None, times=None,
                       time_threshold=None, active=None, method: str = "fast",
                       time_model: str = DEFAULT_TIME_MODEL,

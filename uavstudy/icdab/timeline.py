@@ -6,7 +6,7 @@ that delay. :func:`schedule_positions` lays every UAV on one clock, and
 safe, in the time model of that detection, when it finds no collision at
 all: "collision-free at the samples" (``time_model='samples'``, the paper's
 rule) or "collision-free in continuous time, for straight flight between
-samples" (``'linear'``, the default, see :mod:`.continuous`). The search for
+samples" (``'linear'``, the default, see :mod:`uavstudy._kernels.continuous`). The search for
 the smallest safe delay is :mod:`.schedule`.
 
 What a UAV does outside its flight is a choice (``ground``):
@@ -37,7 +37,7 @@ import numpy as np
 from .._checks import InputError, choice, finite_array, positive_int, real
 from ..data import as_positions
 from ..data.convert import Trajectories
-from ._legacy import as_swarm, legacy_safety
+from .swarm import as_swarm
 from .batching import Batches
 from .detection import _detect
 from .report import CollisionReport
@@ -192,8 +192,6 @@ def schedule_positions(positions, batches, delay_samples, ground: str = "absent"
     return (out, active, np.arange(total, dtype=float)) if return_times else (out, active)
 
 
-@legacy_safety("verify_schedule", ("collision_radius", "threshold", "ground", "method"), keep=2,
-               samples_default=True)
 def verify_schedule(swarm: Swarm | Trajectories, batches, delay_samples, *,
                     ground: str = "absent", method: str = "fast",
                     time_model: str = DEFAULT_TIME_MODEL,
