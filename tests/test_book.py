@@ -144,6 +144,15 @@ def test_every_chapter_declares_parameters():
         assert declared_parameters(nb), f"{nb.name} has no parameters cell"
 
 
+def test_the_summary_runs_after_every_chapter_it_reads(tmp_path):
+    # chapter 8 reads the records of chapters 1-7 and 10, so it runs last
+    (tmp_path / "notebooks").mkdir()
+    for n in ["10_nonlinear", "08_reproduction_summary", "01_data", "07_scale"]:
+        (tmp_path / "notebooks" / f"{n}.ipynb").write_text("{}")
+    order = [nb.stem for nb in chapter_notebooks(tmp_path)]
+    assert order == ["01_data", "07_scale", "10_nonlinear", "08_reproduction_summary"]
+
+
 def test_chapters_match_exactly_or_by_unique_prefix(tmp_path):
     names = ["01_data_generation", "02_activation_comparison", "03_ablations", "04_icdab"]
     notebooks = [tmp_path / f"{n}.ipynb" for n in names]

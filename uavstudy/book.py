@@ -70,8 +70,9 @@ def project_root(start=None) -> Path:
 
 
 def chapter_notebooks(root: Path) -> list[Path]:
-    """The chapter notebooks in book order (``notebooks/NN_*.ipynb``)."""
-    return sorted((Path(root) / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    """The chapter notebooks in run order: by number, the summary last (it reads the others)."""
+    found = sorted((Path(root) / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    return sorted(found, key=lambda nb: nb.stem.endswith("_reproduction_summary"))
 
 
 def _require(module: str):
@@ -346,7 +347,7 @@ def reproduce(params: dict | None = None, out_dir=None, only=None, root=None,
         chapters rerun there at their defaults.
     only : list of str, optional
         Chapters to run, each named exactly (file name or stem) or by a unique
-        prefix (default: all, in book order).
+        prefix (default: all, in run order, the summary last).
     root : path, optional
         The study's folder (default: found from the current directory).
     log : callable
