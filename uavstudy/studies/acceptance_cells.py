@@ -46,8 +46,10 @@ __all__ = [
     "passing_margins",
 ]
 
-#: The planners a cell can fly.
-ACCEPTANCE_PLANNERS = ("dsatur", "batch-offsets", "launch-offsets", "climb-offsets", "layers")
+#: The planners a cell can fly: the study's five, and ICDAB's own schedule (the paper's
+#: method: avoidance, batches, their smallest safe whole-second delay; chapter 4).
+ACCEPTANCE_PLANNERS = ("dsatur", "batch-offsets", "launch-offsets", "climb-offsets", "layers",
+                       "icdab")
 
 #: The task's keys and their defaults.
 ACCEPTANCE_DEFAULTS = {
@@ -101,8 +103,9 @@ def check_acceptance_params(params: dict) -> dict:
     p["margin"] = real(p["margin"], "margin", minimum=0.0, maximum=10.0)
     p["launch_tolerance"] = real(p["launch_tolerance"], "launch_tolerance", minimum=0.0,
                                  maximum=60.0)
-    if p["planner"] == "layers" and p["launch_tolerance"] > 0:
-        raise InputError("launch_tolerance applies to the launch-time planners, not to layers")
+    if p["planner"] in ("layers", "icdab") and p["launch_tolerance"] > 0:
+        raise InputError("launch_tolerance applies to the study's launch-time planners, not "
+                         f"to {p['planner']}")
     p["n_uavs"] = positive_int(p["n_uavs"], "n_uavs", minimum=2)
     p["collision_radius"] = positive(p["collision_radius"], "collision_radius")
     p["n_draws"] = positive_int(p["n_draws"], "n_draws", maximum=_MAX_DRAWS)
@@ -162,6 +165,8 @@ def _plan(p: dict, swarm, seed: int) -> tuple:
                                    "layers", {**run.settings, "launch_tolerance_s": 0.0})
         formation = float(run.metrics().get("formation_s", math.nan))
         return schedule, formation, time.perf_counter() - started
+    if planner == "icdab":
+        return _icdab_plan(swarm, started)
     if planner == "climb-offsets":
         from ..takeoff.climb import climb_first_paths
 
@@ -178,6 +183,29 @@ def _plan(p: dict, swarm, seed: int) -> tuple:
     else:
         fn = plan_dsatur if planner == "dsatur" else plan_batch_offsets
         schedule = fn(swarm, shifts=shifts, **common)
+    return schedule, schedule.takeoff_makespan_s, time.perf_counter() - started
+
+
+def _icdab_plan(swarm, started: float) -> tuple:
+    """ICDAB's schedule: its avoided paths, its batches at their smallest safe delay."""
+    from ..icdab import run_icdab
+    from ..icdab.schedule import smallest_safe_delay
+    from ..takeoff import TakeoffSchedule
+    from ..takeoff.flown import launches_of_batches
+
+    result = run_icdab(swarm, padding="triangle", ground="absent", time_model="linear")
+    after, batches = result.avoidance.swarm, result.batches
+    sched = smallest_safe_delay(after, batches, ground="absent", time_model="linear")
+    if sched.delta is None:
+        raise InputError("ICDAB's batches have no safe delay on this swarm")
+    delay = 0.0 if batches.n_batches < 2 else float(sched.delta)
+    n = swarm.n_uavs
+    clock = swarm.trajectories.times - swarm.trajectories.times[0]
+    launch = launches_of_batches(batches, delay, n)
+    schedule = TakeoffSchedule(launch, after.positions, clock, np.full(n, float(clock[-1])),
+                               "icdab", {"collision_radius_m": swarm.safety.collision_radius,
+                                         "margin_m": swarm.safety.margin, "delay_s": delay,
+                                         "launch_tolerance_s": 0.0})
     return schedule, schedule.takeoff_makespan_s, time.perf_counter() - started
 
 
