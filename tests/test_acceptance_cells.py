@@ -25,6 +25,7 @@ def test_the_task_is_registered_and_refuses_bad_cells_in_one_line():
     for bad, message in (({"planner": "orca"}, "planner"), ({"envelope": "stormy"}, "envelope"),
                          ({"n_draws": 1001}, "n_draws"), ({"pads": "hex"}, "pads"),
                          ({"planner": "layers", "launch_tolerance": 0.5}, "launch_tolerance"),
+                         ({"planner": "icdab", "launch_tolerance": 0.5}, "launch_tolerance"),
                          ({"margin": -0.1}, "margin")):
         with pytest.raises(InputError, match=message) as info:
             task.check({**ACCEPTANCE_DEFAULTS, **bad})
@@ -49,6 +50,19 @@ def test_the_same_air_for_every_planner_of_a_swarm():
     c = acceptance_cell({**SMALL, "planner": "dsatur", "n_draws": 1}, 6)
     assert a["first_flight_seed"] == b["first_flight_seed"] != c["first_flight_seed"]
     assert a["formation_s"] == a["takeoff_makespan_s"]  # the unchanged paths: on them at launch
+
+
+def test_icdab_flies_its_batches_at_their_smallest_safe_delay():
+    # against chapter 4's own table of the strategies on the same swarm
+    from uavstudy.data import generate_swarm
+    from uavstudy.icdab import SafetyParams, Swarm, takeoff_strategies
+
+    c = acceptance_cell({**SMALL, "n_uavs": 30, "planner": "icdab", "n_draws": 1}, 4)
+    swarm = Swarm(generate_swarm(30, seed=4), SafetyParams(collision_radius=0.5))
+    row = takeoff_strategies(swarm, time_model="linear", ground="absent").loc["icdab"]
+    assert c["takeoff_makespan_s"] == pytest.approx(row["takeoff_makespan_s"], abs=1e-9)
+    assert c["planned_closest_m"] >= 1.0 - 1e-9  # safe as planned, at 2R
+    assert c["formation_s"] == c["takeoff_makespan_s"]
 
 
 def test_climb_first_formation_is_the_last_join():
