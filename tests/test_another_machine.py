@@ -19,7 +19,9 @@ ROOT = Path(__file__).resolve().parents[1]
 EMULATION = Path(__file__).resolve().parent / "emulation"
 #: The chapters whose key computations run live at their defaults (the others read
 #: their records, which nbval already checks as they are).
-CHAPTERS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+LIVE = ("01", "04", "05", "06", "07", "09")
+CHAPTERS = [nb for nb in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+            if nb.name[:2] in LIVE]
 
 
 def run_emulated(notebook: Path, tmp_path: Path, seed: int = 1):
