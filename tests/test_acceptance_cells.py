@@ -97,3 +97,22 @@ def test_passing_needs_every_swarm():
                       "n_failed": [0, 3, 0, 1, 0, 0]})
     assert passing_margins(t) == {("p", "gusty", "paper"): 0.5}
     assert np.isnan(passing_margins(t.iloc[:4])[("p", "gusty", "paper")])
+
+
+def test_the_record_from_sweep_folders_is_the_grids_rows(tmp_path):
+    # two folders, one margin flown twice for a swarm: the row with more draws is kept
+    from uavstudy.studies.acceptance_record import main, record_from_stores
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    base = {**SMALL, "planner": "dsatur", "n_draws": 1}
+    first = run_grid("flown_acceptance", [base], [0, 1], store=a).table
+    more = run_grid("flown_acceptance", [{**base, "n_draws": 2}], [1], store=b).table
+    got = record_from_stores([a, b])
+    assert got["seed"].tolist() == [0, 1] and got["n_draws"].tolist() == [1, 2]
+    want = acceptance_rows(pd.concat([first.iloc[:1], more], ignore_index=True))
+    pd.testing.assert_frame_equal(got[list(ACCEPTANCE_COLUMNS)],
+                                  want[list(ACCEPTANCE_COLUMNS)], check_dtype=False)
+    out = tmp_path / "record.csv"
+    assert main([str(out), str(a), str(b)]) == 0 and len(pd.read_csv(out)) == 2
+    assert main([str(tmp_path / "x.csv"), str(tmp_path / "none")]) == 2
+    assert not (tmp_path / "x.csv").exists()
