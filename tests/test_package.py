@@ -62,3 +62,13 @@ def test_an_unknown_name_is_an_attribute_error():
     with pytest.raises(AttributeError, match="no attribute 'nothing_here'"):
         uavstudy.nothing_here  # noqa: B018
     assert uavstudy.icdab is importlib.import_module("uavstudy.icdab")
+
+
+def test_every_subpackage_is_an_attribute_of_the_package():
+    # `import uavstudy; uavstudy.takeoff` works like the other wings
+    import pkgutil
+
+    for info in pkgutil.iter_modules(uavstudy.__path__):
+        if not info.name.startswith("_"):
+            assert getattr(uavstudy, info.name) is importlib.import_module(
+                f"uavstudy.{info.name}"), info.name

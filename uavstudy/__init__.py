@@ -70,8 +70,8 @@ _EXPORTS = {
 }
 
 # subpackages and modules reachable as attributes, imported on first use
-_SUBMODULES = ("data", "icdab", "prediction", "studies", "sweep", "paper", "reproduction",
-               "book", "cli")
+_SUBMODULES = ("data", "icdab", "prediction", "takeoff", "studies", "sweep", "paper",
+               "reproduction", "edition", "book", "cli")
 
 __all__ = sorted(["__version__", *_EXPORTS])
 
