@@ -107,7 +107,8 @@ def test_the_record_from_sweep_folders_is_the_grids_rows(tmp_path):
     base = {**SMALL, "planner": "dsatur", "n_draws": 1}
     first = run_grid("flown_acceptance", [base], [0, 1], store=a).table
     more = run_grid("flown_acceptance", [{**base, "n_draws": 2}], [1], store=b).table
-    got = record_from_stores([a, b])
+    got = record_from_stores([a, b], min_swarms=1)
+    assert record_from_stores([a, b])["passing_margin_m"].isna().all()  # 2 of 20 swarms
     assert got["seed"].tolist() == [0, 1] and got["n_draws"].tolist() == [1, 2]
     want = acceptance_rows(pd.concat([first.iloc[:1], more], ignore_index=True))
     pd.testing.assert_frame_equal(got[list(ACCEPTANCE_COLUMNS)],
@@ -116,3 +117,22 @@ def test_the_record_from_sweep_folders_is_the_grids_rows(tmp_path):
     assert main([str(out), str(a), str(b)]) == 0 and len(pd.read_csv(out)) == 2
     assert main([str(tmp_path / "x.csv"), str(tmp_path / "none")]) == 2
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_the_search_confirms_its_first_passing_step_on_every_confirmation_swarm(monkeypatch):
+    import uavstudy.studies.acceptance_search as search
+
+    monkeypatch.setattr(search, "SEARCH_SWARMS", range(2))
+    monkeypatch.setattr(search, "CONFIRM_SWARMS", range(3))
+    monkeypatch.setattr(search, "SEARCH_DRAWS", 2)
+    said = []
+    rows = search.search_passing_margin("layers", "calm", "paper", workers=1, n_uavs=8,
+                                        confirm_draws=2, log=said.append)
+    table = pd.DataFrame(rows)
+    m = float(table["margin"].max())  # the confirmed margin is the last one flown
+    confirmed = table[(table["margin"] == m) & (table["n_draws"] == 2)]
+    assert set(confirmed["seed"]) == {0, 1, 2}  # every swarm of the confirmation
+    assert (table.loc[table["margin"] == m, "n_failed"] == 0).all()
+    assert said[-1].endswith(f"margin {m:.2f} m confirmed")
+    tidy = acceptance_rows(table.drop_duplicates(["margin", "seed"], keep="last"), 3)
+    assert set(tidy["passing_margin_m"]) == {m}

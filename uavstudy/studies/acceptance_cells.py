@@ -255,13 +255,18 @@ def acceptance_cell(params: dict, seed: int) -> dict:
             "fly_seconds": float(fly_seconds)}
 
 
-def passing_margins(rows) -> "dict":
+def passing_margins(rows, min_swarms: int = 1) -> "dict":
     """Per (planner, envelope, pads): the smallest margin with no failed draw on any swarm.
 
     Parameters
     ----------
     rows : pandas.DataFrame
-        With ``planner``, ``envelope``, ``pads``, ``margin_m`` and ``n_failed``.
+        With ``planner``, ``envelope``, ``pads``, ``margin_m`` and ``n_failed``
+        (and ``seed`` where ``min_swarms`` > 1).
+    min_swarms : int
+        A margin passes only when flown on at least this many swarms (the
+        confirmation's 20 in the study's record: a confirmation still in
+        progress does not pass).
 
     Returns
     -------
@@ -280,18 +285,20 @@ def passing_margins(rows) -> "dict":
     out = {}
     for key, group in rows.groupby(["planner", "envelope", "pads"], sort=False):
         passing = [float(m) for m, at in group.groupby("margin_m", sort=True)
-                   if int(at["n_failed"].sum()) == 0]
+                   if int(at["n_failed"].sum()) == 0
+                   and (min_swarms <= 1 or at["seed"].nunique() >= min_swarms)]
         out[tuple(key)] = passing[0] if passing else math.nan
     return out
 
 
-def acceptance_rows(table) -> "pd.DataFrame":
+def acceptance_rows(table, min_swarms: int = 1) -> "pd.DataFrame":
     """A sweep table of ``flown_acceptance`` cells as the record's tidy rows.
 
     One row per planner, envelope, pads, margin and swarm, with
     :data:`ACCEPTANCE_COLUMNS` first (``passes``: this row's margin is the
-    passing margin of its planner, envelope and pads; ``passing_margin_m``
-    that margin) and the cell's other figures after.
+    passing margin of its planner, envelope and pads, :func:`passing_margins`
+    with ``min_swarms``; ``passing_margin_m`` that margin) and the cell's
+    other figures after.
     """
     import pandas as pd
 
@@ -303,7 +310,7 @@ def acceptance_rows(table) -> "pd.DataFrame":
                                 "launch_tolerance": "launch_tolerance_s"}).copy()
     out["margin_m"] = out["margin_m"].astype(float)
     out["seed"] = out["seed"].astype(int)
-    passing = passing_margins(out)
+    passing = passing_margins(out, min_swarms)
     out["passing_margin_m"] = [passing[(r.planner, r.envelope, r.pads)]
                                for r in out.itertuples()]
     out["passes"] = np.isclose(out["margin_m"], out["passing_margin_m"].fillna(-1.0))

@@ -7,7 +7,8 @@ may each run in a folder of its own. :func:`record_from_stores` reads every
 finished cell of the given folders and makes the record's tidy rows
 (:func:`.acceptance_cells.acceptance_rows`); where one margin of one swarm was
 flown twice (in the search and again in the confirmation, whose draws include
-the search's), the row with more draws is kept, as the search does.
+the search's), the row with more draws is kept, as the search does. A margin
+passes only when it was flown on every swarm of the confirmation.
 
 From a shell::
 
@@ -46,13 +47,17 @@ def _cells(store: Path) -> list:
     return rows
 
 
-def record_from_stores(stores) -> "pd.DataFrame":
+def record_from_stores(stores, min_swarms: int | None = None) -> "pd.DataFrame":
     """The acceptance record's tidy rows from every finished cell of ``stores``.
 
     Parameters
     ----------
     stores : sequence of path
         Sweep folders of the task ``flown_acceptance``.
+    min_swarms : int, optional
+        The swarms a passing margin must have been flown on (default: the
+        confirmation's, ``len(CONFIRM_SWARMS)``), so that a confirmation still
+        in progress, or stopped, does not pass.
 
     Returns
     -------
@@ -71,7 +76,11 @@ def record_from_stores(stores) -> "pd.DataFrame":
     keys = ["planner", "envelope", "pads", "margin", "seed"]
     table = table.sort_values(["n_draws", *keys], kind="stable")
     table = table.drop_duplicates(keys, keep="last").reset_index(drop=True)
-    return acceptance_rows(table)
+    if min_swarms is None:
+        from .acceptance_search import CONFIRM_SWARMS
+
+        min_swarms = len(CONFIRM_SWARMS)
+    return acceptance_rows(table, min_swarms)
 
 
 def main(argv=None) -> int:

@@ -169,7 +169,7 @@ def acceptance_grid(planners: Iterable[str] = PLANNERS, envelopes: Iterable[str]
     table = pd.DataFrame(rows)
     keys = ["planner", "envelope", "pads", "margin", "seed"]
     table = table.sort_values("n_draws", kind="stable").drop_duplicates(keys, keep="last")
-    return acceptance_rows(table.reset_index(drop=True))
+    return acceptance_rows(table.reset_index(drop=True), len(CONFIRM_SWARMS))
 
 
 def main(argv=None) -> int:
