@@ -49,3 +49,13 @@ def test_the_frontier_counts_every_margin_flown():
 def test_a_record_without_its_columns_is_refused_in_one_line():
     with pytest.raises(InputError, match="lacks the column"):
         passing_table(record().drop(columns="n_failed"))
+
+
+def test_a_confirmation_in_progress_says_how_far_it_was_flown():
+    r = record()
+    r = r[~((r["margin_m"] == 0.2) & (r["seed"] >= 12))].assign(passing_margin_m=np.nan)
+    t = passing_table(r).iloc[0]
+    assert np.isnan(t["passing_margin_m"])
+    assert (t["last_margin_m"], t["last_swarms"], t["last_missions"], t["last_failed"]) == \
+        (0.2, 12, 600, 0)
+    assert t["last_risk_upper_95"] == pytest.approx(1 - 0.05 ** (1 / 600), rel=1e-9)

@@ -94,7 +94,10 @@ def passing_table(rows):
         ``takeoff_high_s``, ``formation_median_s``, ``formation_low_s``,
         ``formation_high_s``, ``min_separation_m`` (over every mission) and
         ``margin_below_m``, the search's last failing margin, with its
-        ``failed_below`` of ``missions_below``.
+        ``failed_below`` of ``missions_below``. Where no margin passes (a
+        search or confirmation not finished), ``passing_margin_m`` is NaN and
+        ``last_margin_m``, ``last_swarms``, ``last_missions``, ``last_failed``
+        and ``last_risk_upper_95`` say how far the last margin was flown.
     """
     import pandas as pd
 
@@ -103,8 +106,14 @@ def passing_table(rows):
     for key, group in rows.groupby(_KEYS, sort=False):
         m = float(group["passing_margin_m"].iloc[0])
         entry = dict(zip(_KEYS, key))
-        if not np.isfinite(m):
-            out.append({**entry, "passing_margin_m": np.nan})
+        if not np.isfinite(m):  # the search's last margin, as far as it was flown
+            last = float(group["margin_m"].max())
+            at = group[np.isclose(group["margin_m"], last)]
+            risk = _risk(at["n_failed"].sum(), at["n_draws"].sum())
+            out.append({**entry, "passing_margin_m": np.nan, "last_margin_m": last,
+                        "last_swarms": int(len(at)), "last_missions": risk["missions"],
+                        "last_failed": risk["failed"],
+                        "last_risk_upper_95": risk["risk_upper_95"]})
             continue
         at = group[np.isclose(group["margin_m"], m)]
         below = group[group["margin_m"] < m - 1e-9]
