@@ -55,3 +55,21 @@ def test_corrupt_manifest_is_one_line(tmp_path):
         read_manifest(tmp_path)
     with pytest.raises(InputError, match="no manifest"):
         read_manifest(tmp_path / "nowhere")
+
+
+def test_a_rerun_on_another_machine_keeps_the_records_file(tmp_path):
+    # the same set to its last digits (another processor) leaves the file and its digest
+    from uavstudy.data import TrajectorySet
+
+    swarm = generate_swarm(6, seed=2)
+    (first,) = write_datasets({"s": swarm}, tmp_path)
+    before = (tmp_path / "s.npz").read_bytes()
+
+    def moved(by):
+        return TrajectorySet(swarm.positions * (1 + by), swarm.times, swarm.waypoints,
+                             swarm.time_points, swarm.metadata)
+
+    (again,) = write_datasets({"s": moved(1e-12)}, tmp_path)
+    assert (tmp_path / "s.npz").read_bytes() == before and again["sha256"] == first["sha256"]
+    (changed,) = write_datasets({"s": moved(1e-6)}, tmp_path)  # ~0.2 mm: a real change
+    assert changed["sha256"] != first["sha256"]

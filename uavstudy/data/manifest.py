@@ -40,6 +40,9 @@ def _others(folder: Path) -> list:
 def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
     """Save each ``name -> TrajectorySet`` as ``folder/name.npz`` and write the manifest.
 
+    A file that already holds the same set to the record's tolerance is kept as
+    it is (:func:`_unchanged`): a rerun on another machine does not change it.
+
     Entries of other kinds in the folder's manifest (:func:`write_manifest_entry`)
     are kept after these.
 
@@ -55,7 +58,8 @@ def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
     for name, swarm in swarms.items():
         if not isinstance(swarm, TrajectorySet):
             raise InputError(f"{name} must be a TrajectorySet, got {type(swarm).__name__}")
-        path = swarm.save(folder / f"{name}.npz")
+        target = folder / f"{name}.npz"
+        path = target if _unchanged(target, swarm) else swarm.save(target)
         meta = swarm.metadata
         entries.append({
             "file": path.name,
@@ -68,6 +72,21 @@ def write_datasets(swarms: dict, folder: str | os.PathLike) -> list[dict]:
     kept = [e for e in others if e["file"] not in {x["file"] for x in entries}]
     write_text_atomic(folder / MANIFEST_NAME, json.dumps(entries + kept, indent=2) + "\n")
     return entries
+
+
+def _unchanged(path: Path, swarm: TrajectorySet) -> bool:
+    """The file already holds this set, to :meth:`TrajectorySet.allclose`'s tolerance.
+
+    Regenerated on another processor, a dataset differs from the record's in its
+    last digits (about 1e-11 m): the record's file is kept, so that its digest,
+    and every record that names the file by it, stays valid.
+    """
+    if not path.is_file():
+        return False
+    try:
+        return load_trajectories(path).allclose(swarm)
+    except (InputError, OSError, ValueError):
+        return False
 
 
 def write_manifest_entry(folder: str | os.PathLike, entry: dict) -> list[dict]:
