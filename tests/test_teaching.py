@@ -33,6 +33,7 @@ READINGS = {
     "R19": ("04", "## Flyable", "## The authors'"),
     "R20": ("04", "## The authors'", "## Exercises"),
     "R22": ("07", "## The record", "## Exercises"),
+    "R23": ("10", "# Chapter 10", "## Exercises"),
 }
 
 
@@ -84,7 +85,7 @@ def test_every_session_in_class_adds_up_to_90_minutes():
 
 def test_every_exercise_is_timed():
     table = page().split("| exercise | session |", 1)[1].split("\n\n", 1)[0]
-    timed = set(re.findall(r"<(ex-ch\d-[\w-]+)>", table))
+    timed = set(re.findall(r"<(ex-ch\d+-[\w-]+)>", table))
     labels = set()
     for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
         nb = nbformat.read(path, as_version=4)
