@@ -108,17 +108,20 @@ def test_the_takeoff_answer_is_the_records():
     text = " ".join(README.split("Chapters 5-7 go beyond the paper", 1)[1]
                     .split("##", 1)[0].split())
     launch = found["T5-1"]["statement"]
+    passing = found["T6-3"]["statement"].split(": ", 1)[1].rstrip(".")
+    icdab = found["T6-1"]["statement"].split("loses 2R in ")[1].split(" missions")[0]
     wanted = [
         f"takes off in {launch.split('take off in ')[1].split(' ')[0]} s",
         f"DSatur's {launch.split('against DSatur')[1].split(' ')[1]} s",
         f"within {found['T5-2']['ours_median']:.3f} of a proven lower bound",
         f"({found['T5-2']['reference_median']:.0f} s)",
         f"climb-first profile takes off in "
-        f"{found['T5-3']['statement'].split(' in ')[1].split(' ')[0]} s",
-        f"DSatur {found['T6-2']['reference_median']:g}",
-        f"ICDAB {found['T6-1']['ours_median']:g}",
-        f"the per-UAV schedule {found['T6-2']['ours_median']:g}",
-        f"({found['T6-6']['statement'].split('margin of ')[1].split(',')[0]} for DSatur",
+        f"{found['T5-3']['statement'].split(' in ')[1].split(' ')[0]} s as planned",
+        f"ICDAB's own schedule ({icdab} missions)",
+        # the study's answer: only take-offs that pass the flown test, with air and risk
+        *[" ".join(part.split()) for part in passing.split("; ")],
+        # and the searches the record did not finish, said as such
+        *([" ".join(found["T6-6"]["statement"].split())] if "T6-6" in found else []),
         f"a take-off of {big['takeoff_makespan_s']:.0f} s against a bound of "
         f"{big['lower_bound_s']:.0f} s",
     ]
