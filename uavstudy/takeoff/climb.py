@@ -99,7 +99,7 @@ def trackable_limits(limits: dict | None = None, *,
     Returns
     -------
     dict
-        The keys of :data:`LIMIT_KEYS`.
+        The keys of ``LIMIT_KEYS``.
 
     Examples
     --------
@@ -235,7 +235,7 @@ class ClimbPaths:
     def flyable(self) -> dict:
         """Which UAVs' climb-first paths keep the flight model's limits at the samples.
 
-        :func:`uavstudy.icdab.flyability.flyability` of the paths on their
+        ``uavstudy.icdab.flyability.flyability`` of the paths on their
         clock: the joins keep the tighter trackable limits by construction,
         so a break lies on the kept part, the data's own.
         """
@@ -337,7 +337,7 @@ def climb_first_paths(data, height: float = CLIMB_DEFAULTS["height"],
         of the data's sample period, at most 0.1 s (10 Hz or finer).
     limits : dict, optional
         The limits the climb and the joins keep (default:
-        :func:`trackable_limits`; the keys of :data:`LIMIT_KEYS`).
+        :func:`trackable_limits`; the keys of ``LIMIT_KEYS``).
     times : array_like, optional
         Sample times of a bare array.
 

@@ -136,7 +136,7 @@ def greedy_launches(shifts: ForbiddenShifts | _Rows, order, cap: float = np.inf)
     numpy.ndarray, shape (n,)
         Launch times, the first 0. A UAV with no safe time from the first
         launch on goes to its latest safe time before it (an interval without
-        end, :mod:`._placement`).
+        end, ``uavstudy.takeoff._placement``).
     """
     rows = shifts if isinstance(shifts, _Rows) else _Rows(shifts)
     order = np.asarray(order, dtype=np.int64)
