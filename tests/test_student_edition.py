@@ -205,7 +205,7 @@ def student():
 
 def test_the_sources_have_solutions_and_notes_to_look_for(sources):
     solutions, notes = sources["solutions"], sources["notes"]
-    assert len(solutions) >= 25 and len({s["where"] for s in solutions}) == 9
+    assert len(solutions) >= 25 and len({s["where"] for s in solutions}) == 10  # chapters
     assert [n["where"] for n in notes] == ["teaching.md"]
     assert all(item["runs"] for item in solutions + notes), \
         [item["text"][:60] for item in solutions + notes if not item["runs"]]
